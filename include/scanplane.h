@@ -1,0 +1,343 @@
+/*
+ * scanplane.h -- the public interface of libscanplane.
+ *
+ * Scanplane computes the fringe patterns of horizontal-parallax-only (HPO)
+ * holograms: a stack of independent 1-D hologram lines ("scanplanes"), each
+ * receiving light only from the part of the scene in its own plane y = y_j.
+ *
+ * Conventions (every stage relies on them):
+ *   - Right-handed frame: x to the viewer's right, y up, z toward the viewer.
+ *   - The hologram lies in z = 0, centred on x = 0.  Sample i of N sits at
+ *     x_i = (i - (N-1)/2) * pitch.  Scanplane j of M sits at
+ *     y_j = ((M-1)/2 - j) * scanplane_spacing  (row 0 is the top line).
+ *   - Scene points lie behind the hologram (z < 0).  Points with z >= 0 are
+ *     rejected with SP_ERR_RANGE (real-image points are not supported).
+ *   - Lengths in millimetres, phases in radians, angles in radians unless a
+ *     name says _deg; the display's wavelength key is in nanometres.
+ *   - Waves carry time dependence exp(-i w t).  A point (x0, z0) of amplitude
+ *     a and phase phi has field O = a g(r) exp(+i (k r + phi)) on the line;
+ *     the reference is R = A_R exp(+i k x sin(theta)), theta measured from
+ *     the z axis toward +x.  Their interference term is
+ *         2 Re(O R*) = 2 A_R a g(r) cos(k r + phi - k x sin(theta)).
+ *
+ * Ownership: a function that allocates says so above its prototype; every
+ * *_free / *_destroy accepts NULL or a zeroed struct.
+ * Errors: every fallible call returns sp_status; the message (with file:line
+ * for input errors) is in ctx->error.  The library never aborts on bad input.
+ */
+#ifndef SCANPLANE_H
+#define SCANPLANE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ */
+/* Status and context                                                  */
+/* ------------------------------------------------------------------ */
+
+typedef enum sp_status {
+    SP_OK = 0,
+    SP_ERR_NOMEM,       /* allocation failed or a size overflowed      */
+    SP_ERR_IO,          /* a file could not be opened, read or written */
+    SP_ERR_PARSE,       /* malformed input file                         */
+    SP_ERR_INVALID,     /* an argument or configuration value is wrong  */
+    SP_ERR_RANGE,       /* a value is outside what can be computed      */
+    SP_ERR_UNSUPPORTED, /* a feature or format that is not available    */
+    SP_ERR_INTERNAL     /* a bug: an invariant did not hold             */
+} sp_status;
+
+const char *sp_strerror(sp_status s);
+
+typedef enum sp_backend {
+    SP_BACKEND_FAST = 0,  /* vectorised, float trig after double phase */
+    SP_BACKEND_REFERENCE  /* plain double precision libm, obviously right */
+} sp_backend;
+
+/* Progress callback: stage name and fraction done in [0, 1]. */
+typedef void (*sp_progress_fn)(void *user, const char *stage, double fraction);
+
+#define SP_ERROR_MAX 1024
+
+/*
+ * The context: options and the last error.  No global mutable state exists;
+ * pass one context per thread of control.  Library code never writes the
+ * error from inside a parallel region (errors are gathered and set after).
+ */
+typedef struct sp_context {
+    int threads;              /* 0: all cores                          */
+    sp_backend backend;
+    int quiet;                /* nonzero: no progress, no warnings      */
+    sp_progress_fn progress;  /* may be NULL                            */
+    void *progress_user;
+    char error[SP_ERROR_MAX]; /* last error message, "" if none         */
+} sp_context;
+
+void sp_context_init(sp_context *ctx);
+
+/* Record a formatted message in ctx->error and return s (so that callers can
+ * write `return sp_fail(ctx, SP_ERR_PARSE, "%s:%d: ...", ...)`). */
+sp_status sp_fail(sp_context *ctx, sp_status s, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Print a warning to stderr unless ctx->quiet. */
+void sp_warn(const sp_context *ctx, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Report progress through ctx->progress when set. */
+void sp_progress(const sp_context *ctx, const char *stage, double fraction);
+
+/* Number of threads the context asks for (resolves 0 to all cores). */
+int sp_context_threads(const sp_context *ctx);
+
+/* ------------------------------------------------------------------ */
+/* Display configuration                                               */
+/* ------------------------------------------------------------------ */
+
+typedef enum sp_falloff {
+    SP_FALLOFF_INVERSE_R = 0,  /* g(r) = 1/r (mm^-1), as in the seed   */
+    SP_FALLOFF_INVERSE_SQRT_R, /* g(r) = 1/sqrt(r): a 2-D (cylindrical) wave */
+    SP_FALLOFF_NONE            /* g(r) = 1                               */
+} sp_falloff;
+
+typedef enum sp_intensity {
+    SP_INTENSITY_BIPOLAR = 0, /* the interference term 2 Re(O R*) only */
+    SP_INTENSITY_FULL         /* |O + R|^2                              */
+} sp_intensity;
+
+typedef enum sp_nyquist {
+    SP_NYQUIST_SEED = 0,      /* |f| <= 1/(2 pitch)                     */
+    SP_NYQUIST_SINGLE_SIDEBAND /* 0 <= f <= 1/(2 pitch)                  */
+} sp_nyquist;
+
+/*
+ * The display.  Field names follow the configuration keys (units in the
+ * names); see README "Display configuration".
+ */
+typedef struct sp_display {
+    int scanplanes;              /* number of hologram lines (rows)        */
+    int samples;                 /* samples per line                       */
+    double pitch_mm;             /* sample spacing                         */
+    double wavelength_nm;
+    double reference_angle_deg;  /* from the z axis toward +x              */
+    double scanplane_spacing_mm; /* vertical distance between lines        */
+    double viewer_distance_mm;   /* nominal eye distance in front (z > 0)  */
+    sp_falloff falloff;
+    sp_intensity intensity;
+    double reference_amplitude;  /* A_R                                    */
+    sp_nyquist nyquist;
+} sp_display;
+
+/* MIT Mark I, 64 lines (the default). */
+void sp_display_default(sp_display *d);
+
+/* Presets: "mark1" (= default), "mark1-192", "mark2". */
+sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name);
+
+/* Set one key from text, as from --set KEY=VALUE.  Unknown keys and
+ * unparsable values are SP_ERR_INVALID naming the key.  The key "preset"
+ * loads a preset. */
+sp_status sp_display_set(sp_context *ctx, sp_display *d, const char *key,
+                         const char *value);
+
+/* Check a display for nonsense (zero samples, negative pitch, a reference
+ * angle that leaves no usable frequency band...).  Names the key. */
+sp_status sp_display_validate(sp_context *ctx, const sp_display *d);
+
+/* Load a YAML or JSON file whose top level holds a `display:` mapping
+ * (a bare mapping of display keys is accepted too).  Keys not given keep the
+ * value already in *d.  Errors carry file:line:column. */
+sp_status sp_display_load(sp_context *ctx, sp_display *d, const char *path);
+
+/* Write the display as a JSON object (the configuration keys) to f, with
+ * `indent` spaces before each key.  Readable back by sp_display_load when
+ * wrapped as {"display": ...}. */
+void sp_display_write_json(const sp_display *d, FILE *f, int indent);
+
+/* Geometry helpers. */
+double sp_display_k(const sp_display *d);          /* 2 pi / lambda, rad/mm */
+double sp_display_lambda_mm(const sp_display *d);
+double sp_display_sample_x(const sp_display *d, int i);    /* mm */
+double sp_display_scanplane_y(const sp_display *d, int j); /* mm */
+/* Hologram extent [-N pitch / 2, +N pitch / 2]: the outer edges of the
+ * first and last sample cells.  Regions and shadows are clipped to it. */
+void sp_display_extent(const sp_display *d, double *x_lo, double *x_hi);
+
+/*
+ * The anti-aliasing interval of a point (x0, z0), z0 < 0: the x on the line
+ * (unbounded, not clipped to the hologram) where the local fringe frequency
+ *     f(x) = (1/lambda) ((x - x0)/r - sin(theta)),  r = |(x - x0, z0)|
+ * obeys the display's Nyquist policy.  With s = (x - x0)/r the condition is
+ * s in [s_lo, s_hi], and x = x0 + |z0| s / sqrt(1 - s^2): a closed form for
+ * any theta.  Unbounded ends come back as -HUGE_VAL / +HUGE_VAL.  Returns 0
+ * when the interval is empty (only possible for a display that fails
+ * validation), 1 otherwise.
+ */
+int sp_nyquist_interval(const sp_display *d, double x0, double z0,
+                        double *x_lo, double *x_hi);
+
+/* ------------------------------------------------------------------ */
+/* Run extents: sorted, disjoint [start, end] intervals on the line    */
+/* ------------------------------------------------------------------ */
+
+typedef struct sp_extent {
+    double start, end; /* mm on the hologram line, start <= end */
+} sp_extent;
+
+typedef struct sp_extent_list {
+    int count, cap;
+    sp_extent *v; /* owned; sorted by start, pairwise disjoint */
+} sp_extent_list;
+
+void sp_extents_init(sp_extent_list *l);
+void sp_extents_free(sp_extent_list *l);
+void sp_extents_clear(sp_extent_list *l);
+/* Union-insert [start, end]: the seed's four cases (disjoint, straddling,
+ * linking, overlapping one end).  Intervals that touch within `tol` mm are
+ * merged, so the list stays minimal.  A reversed interval is swapped. */
+sp_status sp_extents_insert(sp_extent_list *l, double start, double end,
+                            double tol);
+/* out = [lo, hi] minus l (out is cleared first). */
+sp_status sp_extents_complement(const sp_extent_list *l, double lo, double hi,
+                                sp_extent_list *out);
+/* 1 when one extent of l contains [lo, hi] (within tol). */
+int sp_extents_covers(const sp_extent_list *l, double lo, double hi,
+                      double tol);
+
+/* ------------------------------------------------------------------ */
+/* Emitters and point sets                                             */
+/* ------------------------------------------------------------------ */
+
+typedef struct sp_emitter sp_emitter;
+
+/*
+ * An amplitude function evaluated over a run of samples: out[i] = amplitude
+ * at x = x_first + i dx (mm), for i < n.  Called from worker threads: it must
+ * only read e and params.  (x_lo, x_hi) is the emitter's contribution range
+ * (see below).
+ */
+typedef void (*sp_amp_fill_fn)(const sp_emitter *e, const void *params,
+                               double x_lo, double x_hi, double x_first,
+                               double dx, int n, float *out);
+
+typedef enum sp_amp_kind {
+    SP_AMP_CONSTANT = 0, /* e->amplitude everywhere                           */
+    SP_AMP_LINEAR,       /* e->amplitude at x_lo, amp.a_end at x_hi, linear    */
+    SP_AMP_CUSTOM        /* amp.fill(e, amp.params, ...)                       */
+} sp_amp_kind;
+
+typedef struct sp_amplitude {
+    sp_amp_kind kind;
+    double a_end;        /* SP_AMP_LINEAR only */
+    sp_amp_fill_fn fill; /* SP_AMP_CUSTOM only */
+    const void *params;  /* SP_AMP_CUSTOM only; not owned */
+} sp_amplitude;
+
+/*
+ * A point source in one scanplane.  Its contribution range is its Nyquist
+ * interval clipped to the hologram extent; it is summed over that range
+ * intersected with its visible regions.
+ */
+struct sp_emitter {
+    double x, z;       /* mm; z < 0                                      */
+    double amplitude;  /* a (at x_lo for SP_AMP_LINEAR)                  */
+    double phase;      /* phi, rad                                       */
+    sp_amplitude amp;
+    int nregions;      /* -1: visible over the whole line; 0: nowhere   */
+    sp_extent *regions;/* nregions visible intervals (hologram x, mm),
+                          sorted and disjoint; owned by the point set     */
+    int polygon[2];    /* parent polygon ids (scene-global), -1 if none  */
+    int object;        /* parent object index, -1 if none                */
+    double nx, nz;     /* optional unit normal in the scanplane; 0 0 none */
+};
+
+/* The emitters of one scanplane. */
+typedef struct sp_line {
+    int count, cap;
+    sp_emitter *pts;
+} sp_line;
+
+/* Emitters of all scanplanes: lines[j] is scanplane j (row j). */
+typedef struct sp_pointset {
+    int nlines;
+    sp_line *lines;
+} sp_pointset;
+
+/* Allocates nlines empty lines; free with sp_pointset_free. */
+sp_status sp_pointset_init(sp_pointset *ps, int nlines);
+void sp_pointset_free(sp_pointset *ps);
+/* Grow to at least nlines lines (new ones empty). */
+sp_status sp_pointset_reserve_lines(sp_pointset *ps, int nlines);
+/* Append a copy of *e to line j; e->nregions regions are copied from
+ * e->regions (the caller keeps its own array). */
+sp_status sp_pointset_add(sp_pointset *ps, int j, const sp_emitter *e);
+/* A constant-amplitude emitter visible over the whole line. */
+sp_emitter sp_emitter_make(double x, double z, double amplitude, double phase);
+/* Total number of emitters. */
+size_t sp_pointset_count(const sp_pointset *ps);
+
+/* The contribution range of e (Nyquist interval clipped to the hologram);
+ * returns 0 when empty. */
+int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
+                     double *x_hi);
+
+/* ------------------------------------------------------------------ */
+/* Point files ("Hiroshified" text, see README "Point files")          */
+/* ------------------------------------------------------------------ */
+
+/* Read a point file into *ps (initialised by the call; free with
+ * sp_pointset_free).  Errors name file:line:field and the reason. */
+sp_status sp_hiro_read(sp_context *ctx, const char *path, sp_pointset *ps);
+/* Same, from an open stream; `name` is used in messages. */
+sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name,
+                              sp_pointset *ps);
+/* Write *ps atomically (temp file + rename).  strict != 0 writes the
+ * seed's format only (no comments, no scanplane directives, no amplitude
+ * functions: an error if they would be needed). */
+sp_status sp_hiro_write(sp_context *ctx, const char *path,
+                        const sp_pointset *ps, int strict);
+sp_status sp_hiro_write_stream(sp_context *ctx, FILE *f, const char *name,
+                               const sp_pointset *ps, int strict);
+
+/* ------------------------------------------------------------------ */
+/* Fringe computation                                                  */
+/* ------------------------------------------------------------------ */
+
+/*
+ * One scanplane: out[i] for i < d->samples.
+ *   bipolar: out = 2 A_R Re(U),            U = sum of O R* / A_R
+ *   full:    out = |U|^2 + A_R^2 + 2 A_R Re(U)
+ * Thread-safe on separate outputs.  Emitters with z >= 0 are an error.
+ */
+sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
+                         const sp_line *line, sp_backend backend, double *out);
+
+/*
+ * All scanplanes into frame[j * samples + i] (row 0 = top scanplane), in
+ * parallel over lines with ctx->threads threads.  ps->nlines may be smaller
+ * than d->scanplanes (missing lines are empty) but not larger.
+ */
+sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
+                          const sp_pointset *ps, float *frame);
+
+#ifdef __cplusplus
+}
+#endif
+
+/* Stage interfaces, one header each (input -> output in its first comment). */
+#include "scanplane/encode.h"  /* fringe frames -> npy / png / raw + sidecar */
+#include "scanplane/scene.h"   /* scene files, meshes, transforms, animation */
+#include "scanplane/preview.h" /* scene -> 2-D preview image                 */
+#include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
+#include "scanplane/view.h"    /* fringe -> simulated eye images             */
+
+#endif /* SCANPLANE_H */

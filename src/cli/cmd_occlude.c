@@ -1,0 +1,9 @@
+/* cmd_occlude.c -- placeholder until the stage lands; replaced by its owner. */
+#include "cli/cli.h"
+
+int sp_cmd_occlude(int argc, char **argv)
+{
+    (void)argc;
+    fprintf(stderr, "scanplane %s: this verb is not built yet\n", argv[0]);
+    return 1;
+}

@@ -1,0 +1,178 @@
+/*
+ * common.c -- options shared by the computing verbs, progress on stderr.
+ */
+#include "cli/cli.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+const char SP_CLI_COMMON_HELP[] =
+    "  --display FILE     display configuration (YAML/JSON with a display: mapping)\n"
+    "  --set KEY=VALUE    override one display key (repeatable), e.g.\n"
+    "                     --set samples=8192 --set preset=mark2\n"
+    "  --threads N        worker threads (default: all cores)\n"
+    "  --backend B        fringe backend: fast (default) or reference\n"
+    "  -q, --quiet        no progress line, no warnings\n"
+    "  -h, --help         this help\n";
+
+/* A single progress line, rewritten in place, at most ~10 times a second. */
+typedef struct {
+    double last;
+} progress_state;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void progress_stderr(void *user, const char *stage, double f)
+{
+    progress_state *p = user;
+    double t = now_s();
+    if (f < 1.0 && t - p->last < 0.1)
+        return;
+    p->last = t;
+    fprintf(stderr, "\r%-12s %5.1f%%", stage, 100.0 * (f < 0 ? 0 : f > 1 ? 1 : f));
+    if (f >= 1.0)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static progress_state g_progress_state; /* owned by the CLI process only */
+
+void sp_cli_common_init(sp_cli_common *c)
+{
+    memset(c, 0, sizeof *c);
+    sp_context_init(&c->ctx);
+    sp_display_default(&c->display);
+    if (isatty(fileno(stderr))) {
+        c->ctx.progress = progress_stderr;
+        c->ctx.progress_user = &g_progress_state;
+    }
+}
+
+int sp_cli_is_help(const char *s) { return !strcmp(s, "-h") || !strcmp(s, "--help"); }
+
+int sp_cli_usage(const char *verb, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "scanplane %s: ", verb);
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, "\n(see 'scanplane %s --help')\n", verb);
+    va_end(ap);
+    return 2;
+}
+
+int sp_cli_error(const sp_context *ctx)
+{
+    fprintf(stderr, "scanplane: %s\n", ctx->error[0] ? ctx->error : "failed");
+    return 1;
+}
+
+static int need_value(int argc, char **argv, int i)
+{
+    if (i + 1 >= argc) {
+        fprintf(stderr, "scanplane %s: option %s needs a value\n", argv[0], argv[i]);
+        return 0;
+    }
+    return 1;
+}
+
+int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i];
+    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+        c->ctx.quiet = 1;
+        return 1;
+    }
+    if (strcmp(a, "--display") && strcmp(a, "--set") && strcmp(a, "--threads") &&
+        strcmp(a, "--backend"))
+        return 0;
+    if (!need_value(argc, argv, *i))
+        return -1;
+    const char *v = argv[++*i];
+    if (!strcmp(a, "--display")) {
+        c->display_file = v;
+    } else if (!strcmp(a, "--set")) {
+        if (!strchr(v, '=') || c->nsets >= 64) {
+            fprintf(stderr, "scanplane %s: --set expects KEY=VALUE, got '%s'\n",
+                    argv[0], v);
+            return -1;
+        }
+        c->sets[c->nsets++] = v;
+    } else if (!strcmp(a, "--threads")) {
+        char *end;
+        long n = strtol(v, &end, 10);
+        if (*end || n < 1 || n > 1024) {
+            fprintf(stderr, "scanplane %s: --threads expects 1..1024, got '%s'\n",
+                    argv[0], v);
+            return -1;
+        }
+        c->ctx.threads = (int)n;
+    } else {
+        if (!strcmp(v, "fast"))
+            c->ctx.backend = SP_BACKEND_FAST;
+        else if (!strcmp(v, "reference"))
+            c->ctx.backend = SP_BACKEND_REFERENCE;
+        else {
+            fprintf(stderr, "scanplane %s: --backend expects fast or reference, got '%s'\n",
+                    argv[0], v);
+            return -1;
+        }
+    }
+    return 1;
+}
+
+int sp_cli_common_finish(sp_cli_common *c)
+{
+    sp_context *ctx = &c->ctx;
+    if (c->display_file && sp_display_load(ctx, &c->display, c->display_file))
+        return sp_cli_error(ctx);
+    for (int k = 0; k < c->nsets; k++) {
+        char key[128];
+        const char *eq = strchr(c->sets[k], '=');
+        size_t n = (size_t)(eq - c->sets[k]);
+        if (n >= sizeof key)
+            n = sizeof key - 1;
+        memcpy(key, c->sets[k], n);
+        key[n] = '\0';
+        if (sp_display_set(ctx, &c->display, key, eq + 1)) {
+            char msg[SP_ERROR_MAX];
+            snprintf(msg, sizeof msg, "%s", ctx->error);
+            sp_fail(ctx, SP_ERR_INVALID, "--set %s", msg);
+            return sp_cli_error(ctx);
+        }
+    }
+    if (sp_display_validate(ctx, &c->display))
+        return sp_cli_error(ctx);
+    return 0;
+}
+
+int sp_cli_mkdirs(const char *path)
+{
+    char buf[4096];
+    size_t n = strlen(path);
+    if (n == 0 || n >= sizeof buf)
+        return -1;
+    memcpy(buf, path, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            char c = buf[i];
+            buf[i] = '\0';
+            if (mkdir(buf, 0777) && errno != EEXIST)
+                return -1;
+            buf[i] = c;
+        }
+    }
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}

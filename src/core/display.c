@@ -1,0 +1,361 @@
+/*
+ * display.c -- the display model: configuration keys, presets, validation,
+ * geometry and the Nyquist (anti-aliasing) interval of a point.
+ *
+ * Presets (figures and sources in README "Display presets"):
+ *   mark1      MIT Mark I, 64 lines x 32768 samples at 1 um, 632.8 nm HeNe.
+ *   mark1-192  Mark I rebuilt with 192 lines, same line length.
+ *   mark2      MIT Mark II, 144 lines x 262144 samples, ~150 mm wide image
+ *              (pitch 150 mm / 262144 = 0.572 um), 75 mm tall.
+ */
+#include "core/yaml.h"
+
+#include <math.h>
+#include <string.h>
+#include <stddef.h>
+
+void sp_display_default(sp_display *d)
+{
+    d->scanplanes = 64;
+    d->samples = 32768;
+    d->pitch_mm = 0.001;
+    d->wavelength_nm = 632.8;
+    d->reference_angle_deg = 0.0;
+    d->scanplane_spacing_mm = 0.4;  /* 64 lines over a ~25 mm tall image */
+    d->viewer_distance_mm = 600.0;
+    d->falloff = SP_FALLOFF_INVERSE_R;
+    d->intensity = SP_INTENSITY_BIPOLAR;
+    d->reference_amplitude = 1.0;
+    d->nyquist = SP_NYQUIST_SEED;
+}
+
+sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name)
+{
+    if (!strcmp(name, "mark1")) {
+        sp_display_default(d);
+    } else if (!strcmp(name, "mark1-192")) {
+        sp_display_default(d);
+        d->scanplanes = 192;
+        d->scanplane_spacing_mm = 25.6 / 192.0;
+    } else if (!strcmp(name, "mark2")) {
+        sp_display_default(d);
+        d->scanplanes = 144;
+        d->samples = 262144;
+        d->pitch_mm = 150.0 / 262144.0;
+        d->scanplane_spacing_mm = 75.0 / 144.0;
+    } else {
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "preset: unknown display preset '%s' (mark1, mark1-192, mark2)",
+                       name);
+    }
+    return SP_OK;
+}
+
+typedef enum { K_INT, K_POS, K_ANGLE, K_NONNEG, K_FALLOFF, K_INTENSITY,
+               K_NYQUIST } key_kind;
+
+typedef struct {
+    const char *key;
+    key_kind kind;
+    size_t offset;
+} display_key;
+
+#define OFF(f) offsetof(sp_display, f)
+static const display_key KEYS[] = {
+    {"scanplanes", K_INT, OFF(scanplanes)},
+    {"samples", K_INT, OFF(samples)},
+    {"pitch_mm", K_POS, OFF(pitch_mm)},
+    {"wavelength_nm", K_POS, OFF(wavelength_nm)},
+    {"reference_angle_deg", K_ANGLE, OFF(reference_angle_deg)},
+    {"scanplane_spacing_mm", K_POS, OFF(scanplane_spacing_mm)},
+    {"viewer_distance_mm", K_POS, OFF(viewer_distance_mm)},
+    {"falloff", K_FALLOFF, OFF(falloff)},
+    {"intensity", K_INTENSITY, OFF(intensity)},
+    {"reference_amplitude", K_NONNEG, OFF(reference_amplitude)},
+    {"nyquist", K_NYQUIST, OFF(nyquist)},
+};
+#undef OFF
+#define NKEYS (sizeof KEYS / sizeof KEYS[0])
+
+/* Largest line count, line length and frame the library accepts: a frame
+ * of float32 must stay addressable and allocatable (4 GiB). */
+#define SP_MAX_SCANPLANES 65536L
+#define SP_MAX_SAMPLES (1L << 26)
+#define SP_MAX_FRAME (1L << 30)
+
+static int pick(const char *v, const char *const *names, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!strcmp(v, names[i]))
+            return i;
+    return -1;
+}
+
+static const char *const FALLOFFS[] = {"inverse_r", "inverse_sqrt_r", "none"};
+static const char *const INTENSITIES[] = {"bipolar", "full"};
+static const char *const NYQUISTS[] = {"seed", "single_sideband"};
+
+static sp_status set_enum(sp_context *ctx, int *field, const char *key,
+                          const char *value, const char *const *names, int n)
+{
+    int i = pick(value, names, n);
+    if (i < 0) {
+        char list[128] = "";
+        for (int j = 0; j < n; j++) {
+            strcat(list, names[j]);
+            if (j + 1 < n)
+                strcat(list, ", ");
+        }
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: unknown value '%s' (one of: %s)",
+                       key, value, list);
+    }
+    *field = i;
+    return SP_OK;
+}
+
+static sp_status set_number(sp_context *ctx, void *field, const display_key *k,
+                            const char *value)
+{
+    if (k->kind == K_INT) {
+        long v;
+        long hi = strcmp(k->key, "samples") ? SP_MAX_SCANPLANES : SP_MAX_SAMPLES;
+        if (!sp_parse_long(value, &v))
+            return sp_fail(ctx, SP_ERR_INVALID, "%s: '%s' is not an integer",
+                           k->key, value);
+        if (v < 1 || v > hi)
+            return sp_fail(ctx, SP_ERR_INVALID, "%s: %ld is outside [1, %ld]",
+                           k->key, v, hi);
+        *(int *)field = (int)v;
+        return SP_OK;
+    }
+    double v;
+    if (!sp_parse_double(value, &v))
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: '%s' is not a finite number",
+                       k->key, value);
+    if (k->kind == K_POS && !(v > 0))
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: must be positive, not %g",
+                       k->key, v);
+    if (k->kind == K_NONNEG && !(v >= 0))
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: must not be negative (%g)",
+                       k->key, v);
+    if (k->kind == K_ANGLE && !(fabs(v) < 90.0))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "%s: %g leaves no usable frequency band (|angle| must be < 90)",
+                       k->key, v);
+    *(double *)field = v;
+    return SP_OK;
+}
+
+sp_status sp_display_set(sp_context *ctx, sp_display *d, const char *key,
+                         const char *value)
+{
+    if (!strcmp(key, "preset"))
+        return sp_display_preset(ctx, d, value);
+    for (size_t i = 0; i < NKEYS; i++) {
+        const display_key *k = &KEYS[i];
+        if (strcmp(k->key, key))
+            continue;
+        void *field = (char *)d + k->offset;
+        switch (k->kind) {
+        case K_FALLOFF:
+            return set_enum(ctx, field, key, value, FALLOFFS, 3);
+        case K_INTENSITY:
+            return set_enum(ctx, field, key, value, INTENSITIES, 2);
+        case K_NYQUIST:
+            return set_enum(ctx, field, key, value, NYQUISTS, 2);
+        default:
+            return set_number(ctx, field, k, value);
+        }
+    }
+    return sp_fail(ctx, SP_ERR_INVALID,
+                   "%s: unknown display key (known: scanplanes, samples, pitch_mm, "
+                   "wavelength_nm, reference_angle_deg, scanplane_spacing_mm, "
+                   "viewer_distance_mm, falloff, intensity, reference_amplitude, "
+                   "nyquist, preset)",
+                   key);
+}
+
+/* The band of s = sin(direction from the point to the sample), s in
+ * [s_lo, s_hi], where the fringe frequency f = (s - sin theta)/lambda obeys
+ * the Nyquist policy. */
+static void nyquist_band(const sp_display *d, double *s_lo, double *s_hi)
+{
+    double st = sin(d->reference_angle_deg * M_PI / 180.0);
+    double half = sp_display_lambda_mm(d) / (2.0 * d->pitch_mm); /* lambda f_N */
+    *s_lo = d->nyquist == SP_NYQUIST_SINGLE_SIDEBAND ? st : st - half;
+    *s_hi = st + half;
+    if (*s_lo < -1.0)
+        *s_lo = -1.0;
+    if (*s_hi > 1.0)
+        *s_hi = 1.0;
+}
+
+sp_status sp_display_validate(sp_context *ctx, const sp_display *d)
+{
+    if (d->scanplanes < 1 || d->scanplanes > SP_MAX_SCANPLANES)
+        return sp_fail(ctx, SP_ERR_INVALID, "scanplanes: %d is outside [1, %ld]",
+                       d->scanplanes, SP_MAX_SCANPLANES);
+    if (d->samples < 1 || d->samples > SP_MAX_SAMPLES)
+        return sp_fail(ctx, SP_ERR_INVALID, "samples: %d is outside [1, %ld]",
+                       d->samples, SP_MAX_SAMPLES);
+    if ((long)d->scanplanes * d->samples > SP_MAX_FRAME)
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "scanplanes x samples: %ld samples per frame exceeds %ld",
+                       (long)d->scanplanes * d->samples, SP_MAX_FRAME);
+    const struct { const char *k; double v; } pos[] = {
+        {"pitch_mm", d->pitch_mm},
+        {"wavelength_nm", d->wavelength_nm},
+        {"scanplane_spacing_mm", d->scanplane_spacing_mm},
+        {"viewer_distance_mm", d->viewer_distance_mm}};
+    for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
+        if (!(pos[i].v > 0) || !isfinite(pos[i].v))
+            return sp_fail(ctx, SP_ERR_INVALID, "%s: must be positive, not %g",
+                           pos[i].k, pos[i].v);
+    if (!(d->reference_amplitude >= 0) || !isfinite(d->reference_amplitude))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "reference_amplitude: must not be negative (%g)",
+                       d->reference_amplitude);
+    if (!(fabs(d->reference_angle_deg) < 90.0))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "reference_angle_deg: %g leaves no usable frequency band",
+                       d->reference_angle_deg);
+    double s_lo, s_hi;
+    nyquist_band(d, &s_lo, &s_hi);
+    if (!(s_hi - s_lo > 1e-9))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "reference_angle_deg: %g leaves no usable frequency band "
+                       "at pitch_mm %g and wavelength_nm %g",
+                       d->reference_angle_deg, d->pitch_mm, d->wavelength_nm);
+    if ((unsigned)d->falloff > SP_FALLOFF_NONE)
+        return sp_fail(ctx, SP_ERR_INVALID, "falloff: unknown value");
+    if ((unsigned)d->intensity > SP_INTENSITY_FULL)
+        return sp_fail(ctx, SP_ERR_INVALID, "intensity: unknown value");
+    if ((unsigned)d->nyquist > SP_NYQUIST_SINGLE_SIDEBAND)
+        return sp_fail(ctx, SP_ERR_INVALID, "nyquist: unknown value");
+    return SP_OK;
+}
+
+sp_status sp_display_from_yaml(sp_context *ctx, sp_display *d,
+                               struct fy_node *map, const char *path)
+{
+    if (!map || !fy_node_is_mapping(map))
+        return sp_yaml_fail(ctx, SP_ERR_PARSE, path, map,
+                            "'display' must be a mapping of display keys");
+    /* A preset is applied first, whatever its position, so that the other
+     * keys of the same mapping override it. */
+    struct fy_node *preset = fy_node_mapping_lookup_by_string(map, "preset", -1);
+    char val[256], key[128];
+    if (preset) {
+        sp_status s = sp_yaml_text(ctx, path, preset, "preset", val, sizeof val);
+        if (!s && (s = sp_display_preset(ctx, d, val)))
+            return sp_yaml_fail(ctx, s, path, preset, "%s", ctx->error);
+        if (s)
+            return s;
+    }
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(map, &it))) {
+        sp_yaml_key(p, key, sizeof key);
+        if (!strcmp(key, "preset"))
+            continue;
+        struct fy_node *v = fy_node_pair_value(p);
+        sp_status s = sp_yaml_text(ctx, path, v, key, val, sizeof val);
+        if (s)
+            return s;
+        s = sp_display_set(ctx, d, key, val);
+        if (s) {
+            char msg[SP_ERROR_MAX];
+            snprintf(msg, sizeof msg, "%s", ctx->error);
+            return sp_yaml_fail(ctx, s, path, fy_node_pair_key(p), "display %s", msg);
+        }
+    }
+    return SP_OK;
+}
+
+sp_status sp_display_load(sp_context *ctx, sp_display *d, const char *path)
+{
+    struct fy_document *doc;
+    sp_status s = sp_yaml_load(ctx, path, &doc);
+    if (s)
+        return s;
+    struct fy_node *root = fy_document_root(doc);
+    struct fy_node *map = root && fy_node_is_mapping(root)
+                              ? fy_node_mapping_lookup_by_string(root, "display", -1)
+                              : NULL;
+    /* A bare mapping of display keys is accepted as well. */
+    if (!map)
+        map = root;
+    if (!map)
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: empty file, expected a 'display:' mapping",
+                    path);
+    else
+        s = sp_display_from_yaml(ctx, d, map, path);
+    if (!s && (s = sp_display_validate(ctx, d))) {
+        char msg[SP_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", ctx->error);
+        s = sp_fail(ctx, s, "%s: display %s", path, msg);
+    }
+    fy_document_destroy(doc);
+    return s;
+}
+
+void sp_display_write_json(const sp_display *d, FILE *f, int indent)
+{
+    const char *pad = "                ";
+    int n = indent < 16 ? indent : 16;
+    fprintf(f, "{\n");
+    fprintf(f, "%.*s\"scanplanes\": %d,\n", n, pad, d->scanplanes);
+    fprintf(f, "%.*s\"samples\": %d,\n", n, pad, d->samples);
+    fprintf(f, "%.*s\"pitch_mm\": %.17g,\n", n, pad, d->pitch_mm);
+    fprintf(f, "%.*s\"wavelength_nm\": %.17g,\n", n, pad, d->wavelength_nm);
+    fprintf(f, "%.*s\"reference_angle_deg\": %.17g,\n", n, pad, d->reference_angle_deg);
+    fprintf(f, "%.*s\"scanplane_spacing_mm\": %.17g,\n", n, pad, d->scanplane_spacing_mm);
+    fprintf(f, "%.*s\"viewer_distance_mm\": %.17g,\n", n, pad, d->viewer_distance_mm);
+    fprintf(f, "%.*s\"falloff\": \"%s\",\n", n, pad, FALLOFFS[d->falloff]);
+    fprintf(f, "%.*s\"intensity\": \"%s\",\n", n, pad, INTENSITIES[d->intensity]);
+    fprintf(f, "%.*s\"reference_amplitude\": %.17g,\n", n, pad, d->reference_amplitude);
+    fprintf(f, "%.*s\"nyquist\": \"%s\"\n", n, pad, NYQUISTS[d->nyquist]);
+    fprintf(f, "%.*s}", n > 4 ? n - 4 : 0, pad);
+}
+
+double sp_display_lambda_mm(const sp_display *d) { return d->wavelength_nm * 1e-6; }
+
+double sp_display_k(const sp_display *d) { return 2.0 * M_PI / sp_display_lambda_mm(d); }
+
+double sp_display_sample_x(const sp_display *d, int i)
+{
+    return (i - 0.5 * (d->samples - 1)) * d->pitch_mm;
+}
+
+double sp_display_scanplane_y(const sp_display *d, int j)
+{
+    return (0.5 * (d->scanplanes - 1) - j) * d->scanplane_spacing_mm;
+}
+
+void sp_display_extent(const sp_display *d, double *x_lo, double *x_hi)
+{
+    *x_hi = 0.5 * d->samples * d->pitch_mm;
+    *x_lo = -*x_hi;
+}
+
+/* x on the line at which the direction from (x0, z0) has sine s. */
+static double x_at_sine(double x0, double z0, double s)
+{
+    if (s <= -1.0)
+        return -HUGE_VAL;
+    if (s >= 1.0)
+        return HUGE_VAL;
+    return x0 + fabs(z0) * s / sqrt(1.0 - s * s);
+}
+
+int sp_nyquist_interval(const sp_display *d, double x0, double z0,
+                        double *x_lo, double *x_hi)
+{
+    double s_lo, s_hi;
+    nyquist_band(d, &s_lo, &s_hi);
+    if (!(s_hi > s_lo))
+        return 0;
+    *x_lo = x_at_sine(x0, z0, s_lo);
+    *x_hi = x_at_sine(x0, z0, s_hi);
+    return 1;
+}

@@ -1,0 +1,108 @@
+/*
+ * pointset.c -- emitters grouped by scanplane.  Each emitter's regions array
+ * is owned by the point set and freed with it.
+ */
+#include "scanplane.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+sp_status sp_pointset_init(sp_pointset *ps, int nlines)
+{
+    memset(ps, 0, sizeof *ps);
+    if (nlines < 0)
+        return SP_ERR_INVALID;
+    return sp_pointset_reserve_lines(ps, nlines);
+}
+
+sp_status sp_pointset_reserve_lines(sp_pointset *ps, int nlines)
+{
+    if (nlines <= ps->nlines)
+        return SP_OK;
+    sp_line *l = realloc(ps->lines, (size_t)nlines * sizeof *l);
+    if (!l)
+        return SP_ERR_NOMEM;
+    memset(l + ps->nlines, 0, (size_t)(nlines - ps->nlines) * sizeof *l);
+    ps->lines = l;
+    ps->nlines = nlines;
+    return SP_OK;
+}
+
+void sp_pointset_free(sp_pointset *ps)
+{
+    if (!ps)
+        return;
+    for (int j = 0; j < ps->nlines; j++) {
+        sp_line *l = &ps->lines[j];
+        for (int i = 0; i < l->count; i++)
+            free(l->pts[i].regions);
+        free(l->pts);
+    }
+    free(ps->lines);
+    memset(ps, 0, sizeof *ps);
+}
+
+sp_status sp_pointset_add(sp_pointset *ps, int j, const sp_emitter *e)
+{
+    if (j < 0)
+        return SP_ERR_INVALID;
+    if (j >= ps->nlines && sp_pointset_reserve_lines(ps, j + 1))
+        return SP_ERR_NOMEM;
+    sp_line *l = &ps->lines[j];
+    if (l->count == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 16;
+        if (cap > (1 << 29))
+            return SP_ERR_NOMEM;
+        sp_emitter *p = realloc(l->pts, (size_t)cap * sizeof *p);
+        if (!p)
+            return SP_ERR_NOMEM;
+        l->pts = p;
+        l->cap = cap;
+    }
+    sp_emitter copy = *e;
+    copy.regions = NULL;
+    if (e->nregions > 0) {
+        copy.regions = malloc((size_t)e->nregions * sizeof *copy.regions);
+        if (!copy.regions)
+            return SP_ERR_NOMEM;
+        memcpy(copy.regions, e->regions, (size_t)e->nregions * sizeof *copy.regions);
+    }
+    l->pts[l->count++] = copy;
+    return SP_OK;
+}
+
+sp_emitter sp_emitter_make(double x, double z, double amplitude, double phase)
+{
+    sp_emitter e;
+    memset(&e, 0, sizeof e);
+    e.x = x;
+    e.z = z;
+    e.amplitude = amplitude;
+    e.phase = phase;
+    e.amp.kind = SP_AMP_CONSTANT;
+    e.nregions = -1;
+    e.polygon[0] = e.polygon[1] = -1;
+    e.object = -1;
+    return e;
+}
+
+size_t sp_pointset_count(const sp_pointset *ps)
+{
+    size_t n = 0;
+    for (int j = 0; j < ps->nlines; j++)
+        n += (size_t)ps->lines[j].count;
+    return n;
+}
+
+int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
+                     double *x_hi)
+{
+    double a, b, h0, h1;
+    if (!(e->z < 0) || !sp_nyquist_interval(d, e->x, e->z, &a, &b))
+        return 0;
+    sp_display_extent(d, &h0, &h1);
+    *x_lo = a > h0 ? a : h0;
+    *x_hi = b < h1 ? b : h1;
+    return *x_hi > *x_lo;
+}

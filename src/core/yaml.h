@@ -1,0 +1,54 @@
+/*
+ * yaml.h -- internal helpers over libfyaml: load a YAML/JSON file with
+ * errors as file:line:column, locate a node, read typed scalars.
+ * Lines and columns are 1-based in every message.
+ */
+#ifndef SP_CORE_YAML_H
+#define SP_CORE_YAML_H
+
+#include "scanplane.h"
+#include <libfyaml.h>
+
+/* Parse `path`; on a syntax error the message is "path:line:col: reason".
+ * *doc is owned by the caller: fy_document_destroy(). */
+sp_status sp_yaml_load(sp_context *ctx, const char *path,
+                       struct fy_document **doc);
+
+/* 1-based line and column where node n starts (0, 0 if unknown). */
+void sp_yaml_where(struct fy_node *n, int *line, int *col);
+
+/* Fail with "path:line:col: <formatted message>" at node n. */
+sp_status sp_yaml_fail(sp_context *ctx, sp_status s, const char *path,
+                       struct fy_node *n, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* Copy a scalar's text into buf (NUL-terminated); SP_ERR_PARSE naming
+ * `what` when n is not a scalar or does not fit. */
+sp_status sp_yaml_text(sp_context *ctx, const char *path, struct fy_node *n,
+                       const char *what, char *buf, size_t size);
+/* A finite number. */
+sp_status sp_yaml_double(sp_context *ctx, const char *path, struct fy_node *n,
+                         const char *what, double *out);
+/* An integer in [lo, hi]. */
+sp_status sp_yaml_int(sp_context *ctx, const char *path, struct fy_node *n,
+                      const char *what, long lo, long hi, long *out);
+/* A sequence of exactly `count` finite numbers. */
+sp_status sp_yaml_doubles(sp_context *ctx, const char *path, struct fy_node *n,
+                          const char *what, int count, double *out);
+
+/* The key text of a mapping pair ("" if not a scalar). */
+const char *sp_yaml_key(struct fy_node_pair *p, char *buf, size_t size);
+
+/* Parse a number from text strictly (whole string, finite). 0 on failure. */
+int sp_parse_double(const char *s, double *out);
+int sp_parse_long(const char *s, long *out);
+
+/* Apply every key of a `display:` mapping node to *d (sp_display_set), with
+ * errors located at the offending node. */
+sp_status sp_display_from_yaml(sp_context *ctx, sp_display *d,
+                               struct fy_node *map, const char *path);
+
+#endif
