@@ -1,5 +1,12 @@
 /*
- * encode.h -- (interface being written; see README).
+ * encode.h -- fringe frames (float32, rows = scanplanes, row 0 = top) ->
+ * files: the display's 8-bit stream (.raw), PNG (8 or 16 bit) and .npy
+ * float32; each records the display parameters that made it.  And back:
+ * any of those files -> a frame plus its display, for the viewer.
+ *
+ * Every writer is atomic: it writes "<path>.tmp.XXXXXX" and renames it over
+ * <path> only when complete, so a failed run never leaves a file that looks
+ * finished.
  */
 #ifndef SCANPLANE_ENCODE_H
 #define SCANPLANE_ENCODE_H
@@ -9,6 +16,64 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Options of the quantised encodings (raw and png). */
+typedef struct sp_encode_opts {
+    double clip_percentile; /* 0: map [min, max] of the frame; p > 0: map the
+                               [p, 100 - p] percentiles, clipping outside    */
+    int png_bits;           /* 8 or 16                                        */
+} sp_encode_opts;
+
+void sp_encode_opts_default(sp_encode_opts *o);
+
+/*
+ * Write `frame` (d->scanplanes x d->samples) to each of paths[0..n-1], the
+ * format chosen by extension (.npy, .png, .raw), plus the sidecar
+ * <stem>.json (stem = path without its extension) holding the display and
+ * the encoding of each file written with that stem (see README "Fringe
+ * files").  All-or-nothing per file.
+ */
+sp_status sp_encode_write(sp_context *ctx, const sp_display *d,
+                          const float *frame, const sp_encode_opts *o,
+                          const char *const *paths, int n);
+
+/*
+ * Read a fringe file written by sp_encode_write: .npy (float32 as stored),
+ * .png or .raw (bytes mapped back to intensity through the recorded
+ * mapping).  The display comes from the sidecar (or the PNG's text chunks).
+ * *frame is malloc'd (rows x cols floats), freed by the caller.
+ */
+sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame,
+                         int *rows, int *cols, sp_display *d);
+
+/* Low-level writers, shared with the other stages (view, preview).      */
+
+/* A float32 C-order 2-D .npy array (rows x cols), atomically. */
+sp_status sp_npy_write_f32(sp_context *ctx, const char *path,
+                           const float *data, int rows, int cols);
+/* Read a 2-D float32 (or float64, converted) .npy; *data malloc'd. */
+sp_status sp_npy_read_f32(sp_context *ctx, const char *path, float **data,
+                          int *rows, int *cols);
+
+/* A greyscale PNG (8 or 16 bit) from values already in [0, 1] (clamped),
+ * row 0 at the top, with optional tEXt chunks (keys[i] = values[i]). */
+sp_status sp_png_write_gray(sp_context *ctx, const char *path,
+                            const float *data, int rows, int cols, int bits,
+                            const char *const *keys, const char *const *values,
+                            int ntext);
+/* An 8-bit RGB PNG, rgb[3 * (row * cols + col)], row 0 at the top. */
+sp_status sp_png_write_rgb(sp_context *ctx, const char *path,
+                           const unsigned char *rgb, int rows, int cols);
+
+/* Atomic file writing: open "<path>.tmp.XXXXXX" for writing... */
+typedef struct sp_atomic_file {
+    FILE *f;
+    char tmp[4096];
+    char path[4096];
+} sp_atomic_file;
+sp_status sp_atomic_open(sp_context *ctx, sp_atomic_file *a, const char *path);
+/* ...then fclose + rename over path (commit != 0) or remove the temp file. */
+sp_status sp_atomic_close(sp_context *ctx, sp_atomic_file *a, int commit);
 
 #ifdef __cplusplus
 }
