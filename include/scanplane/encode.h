@@ -46,6 +46,29 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame,
                          int *rows, int *cols, sp_display *d);
 
+/*
+ * The intensity interval [*lo, *hi] that the quantised encodings map onto
+ * levels 0..2^bits-1, global per frame: the frame's min and max, or with
+ * clip_percentile p > 0 its p-th and (100-p)-th percentiles (linear
+ * interpolation between order statistics, as numpy.percentile's default).
+ * Fails on a non-finite sample or p outside [0, 50).
+ */
+sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
+                          double clip_percentile, double *lo, double *hi);
+/* The level of intensity v: floor(maxv * clamp((v - lo)/(hi - lo), 0, 1)
+ * + 0.5) (round half up); 0 when hi <= lo.  maxv = 255 or 65535. */
+unsigned sp_encode_level(double v, double lo, double hi, unsigned maxv);
+/* The intensity a level decodes to: lo + level / maxv * (hi - lo). */
+double sp_decode_level(unsigned level, double lo, double hi, unsigned maxv);
+
+/*
+ * Point files against a display: SP_ERR_RANGE when a point lies in a
+ * scanplane >= d->scanplanes (the message names `name`, the scanplane and
+ * the display's line count).  Empty lines beyond the display are fine.
+ */
+sp_status sp_hiro_check_display(sp_context *ctx, const char *name,
+                                const sp_pointset *ps, const sp_display *d);
+
 /* Low-level writers, shared with the other stages (view, preview).      */
 
 /* A float32 C-order 2-D .npy array (rows x cols), atomically. */

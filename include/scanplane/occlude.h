@@ -1,14 +1,188 @@
 /*
- * occlude.h -- (interface being written; see README).
+ * occlude.h -- wireframe occlusion (the seed's OccFilt, chapter 4 and
+ * Appendix A): world-space polygon meshes of one frame -> point sources on
+ * the polygon edges, one line of emitters per scanplane, each with the
+ * hologram regions (mm on the line, z = 0) through which it is visible.
+ *
+ * Owner: engineer "occlude".  Sources: src/slice (stages 1 and 4: points
+ * from edges, obstructor masks) and src/occlude (stages 2, 3, 5, 6, 7).
+ *
+ * The seven stages, each callable alone:
+ *   1. sp_slice_points      points from edges (steep: one per scanplane
+ *                           crossed; shallow: a DDA at the scanplane spacing,
+ *                           each point to its nearest scanplane); shared
+ *                           edges give their points once.
+ *   2. sp_occlude_cull      drop points that cannot reach the hologram
+ *                           (empty Nyquist range, z >= z_max, outside the
+ *                           configured x/z limits).
+ *   3./4. sp_slice_masks    object bounding boxes give each object's range
+ *                           of scanplanes; each face crossing a scanplane
+ *                           gives an obstructor mask (a segment in x-z).
+ *   5./6./7. sp_occlude_lines  shadows of the masks, projected from each
+ *                           point onto z = 0, are union-inserted into the
+ *                           point's occluded run-extent list; points occluded
+ *                           over their whole contribution range are dropped;
+ *                           the others get the visible regions: the complement
+ *                           of the occluded list within the point's
+ *                           contribution range (sp_emitter_range: its Nyquist
+ *                           interval within the hologram; outside it the
+ *                           fringe engine never uses the point).
+ *   sp_occlude_meshes / sp_occlude_scene run all of them.
+ *
+ * Conventions: the frame, units and sign conventions of scanplane.h.
+ * Polygon ids are scene-global: mesh i's polygon p has id base_i + p where
+ * base_i is the sum of npolys of meshes 0..i-1.  Emitter object = mesh index.
+ * Work is per scanplane ("temporally local") and parallel over scanplanes;
+ * results do not depend on the thread count.
  */
 #ifndef SCANPLANE_OCCLUDE_H
 #define SCANPLANE_OCCLUDE_H
 
 #include "../scanplane.h"
+#include "scene.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+typedef struct sp_occlude_opts {
+    int backface_cull;     /* 0 (default): every polygon's edges give points.
+                              1: a polygon whose front is visible from no
+                              point of the hologram line gives no points (its
+                              mask still occludes).                          */
+    double z_min_mm;       /* points with z < z_min are culled (default -1e9) */
+    double z_max_mm;       /* points with z >= z_max are culled (default 0;
+                              must be <= 0: real images are not supported)   */
+    double x_min_mm, x_max_mm; /* x limits (default -1e9, +1e9)              */
+    double merge_tol_mm;   /* shadows closer than this are merged, and a
+                              point is dropped when one shadow covers its
+                              contribution range to within this (default
+                              1e-6 mm = 1 nm, a thousandth of a sample)      */
+    double geom_eps_mm;    /* geometric snapping: a vertex this close to a
+                              scanplane lies on it; a point this close to a
+                              mask's line is collinear with it; duplicate
+                              points this close merge (default 1e-9 mm)      */
+    double amplitude;      /* amplitude of every edge point (default 1)     */
+    int random_phase;      /* 1 (default): phase uniform in [0, 2 pi) from a
+                              hash of (seed, scanplane, index): reproducible
+                              and thread-count independent.  0: phase 0.     */
+    unsigned long long seed; /* phase seed (default 1)                       */
+    int accelerate;        /* 1 (default): masks sorted by depth, masks
+                              outside the point's cone skipped, early exit
+                              when a point is fully occluded.  0: the plain
+                              all-pairs loop (same output; for checking and
+                              benchmarks).                                   */
+} sp_occlude_opts;
+
+void sp_occlude_opts_default(sp_occlude_opts *o);
+
+/* Counts of one run (all scanplanes together). */
+typedef struct sp_occlude_stats {
+    size_t points_edges;   /* after stage 1 (shared edges once, duplicates
+                              at vertices merged)                          */
+    size_t points_culled;  /* removed in stage 2                            */
+    size_t points_dropped; /* removed in stage 6 (fully occluded)           */
+    size_t points_out;     /* written in stage 7                            */
+    size_t masks;          /* obstructor masks over all scanplanes          */
+    size_t tests;          /* point-mask pairs examined in stage 5           */
+    size_t shadows;        /* shadows inserted                               */
+} sp_occlude_stats;
+
+/* An obstructor mask: the cross-section of one face with one scanplane. */
+typedef struct sp_mask {
+    double x0, z0, x1, z1; /* segment ends, mm                               */
+    int polygon;           /* scene-global parent polygon id                 */
+    int object;            /* parent mesh index                              */
+    double nx, nz;         /* the polygon normal's x-z part, normalised
+                              (0 0 for a horizontal face)                    */
+} sp_mask;
+
+typedef struct sp_mask_line {
+    int count, cap;
+    sp_mask *v;            /* owned */
+} sp_mask_line;
+
+/* Masks of every scanplane: lines[j] is scanplane j. */
+typedef struct sp_maskset {
+    int nlines;
+    sp_mask_line *lines;   /* owned */
+} sp_maskset;
+
+/* Frees everything; accepts NULL or a zeroed set. */
+void sp_maskset_free(sp_maskset *m);
+
+/*
+ * Stage 1.  Points on the edges of meshes[0..nmeshes-1] (world space).
+ * *out is initialised by the call with d->scanplanes lines (free with
+ * sp_pointset_free); emitters have nregions = -1, polygon[0..1] = the parent
+ * polygons (polygon[1] = -1 for an edge of one polygon only), object = mesh
+ * index, amplitude and phase per the options.  Points of each line are sorted
+ * by x (then z).  stats may be NULL.
+ */
+sp_status sp_slice_points(sp_context *ctx, const sp_display *d,
+                          const sp_mesh *meshes, int nmeshes,
+                          const sp_occlude_opts *o, sp_pointset *out,
+                          sp_occlude_stats *stats);
+
+/*
+ * Stages 3 and 4.  Obstructor masks of every face in every scanplane it
+ * crosses.  *out is initialised by the call (free with sp_maskset_free).
+ * A face lying in a scanplane gives its boundary edges as masks.
+ */
+sp_status sp_slice_masks(sp_context *ctx, const sp_display *d,
+                         const sp_mesh *meshes, int nmeshes,
+                         const sp_occlude_opts *o, sp_maskset *out);
+
+/* Stage 2, in place: removes unusable points.  stats may be NULL. */
+sp_status sp_occlude_cull(sp_context *ctx, const sp_display *d,
+                          const sp_occlude_opts *o, sp_pointset *ps,
+                          sp_occlude_stats *stats);
+
+/*
+ * The shadow of one mask on the hologram line as seen from point (px, pz),
+ * clipped to [h_lo, h_hi].  Returns 1 and sets [*s0, *s1] (s0 <= s1) when
+ * there is one, 0 when none (mask behind the point, collinear with it within
+ * eps, degenerate, or shadow outside [h_lo, h_hi]).  Own-polygon skipping is
+ * the caller's business.  Pure function.
+ */
+int sp_mask_shadow(double px, double pz, const sp_mask *m, double h_lo,
+                   double h_hi, double eps, double *s0, double *s1);
+
+/*
+ * Stage 5 for one emitter: union of the shadows of masks[0..n-1] (own
+ * polygons skipped) into *occluded (cleared first; caller owns it).  The
+ * plain all-pairs loop.  Returns SP_ERR_NOMEM on allocation failure.
+ */
+sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
+                           const sp_mask *masks, int n,
+                           const sp_occlude_opts *o, sp_extent_list *occluded);
+
+/*
+ * Stages 5-7 for all lines: pts (from stages 1-2) against masks -> *out
+ * (initialised by the call; free with sp_pointset_free) holding the visible
+ * points, each with nregions >= 1 visible regions within its contribution
+ * range (sp_emitter_range).  Parallel over scanplanes.  stats may be NULL.
+ */
+sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
+                           const sp_pointset *pts, const sp_maskset *masks,
+                           const sp_occlude_opts *o, sp_pointset *out,
+                           sp_occlude_stats *stats);
+
+/* All seven stages on world-space meshes.  *out initialised by the call. */
+sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
+                            const sp_mesh *meshes, int nmeshes,
+                            const sp_occlude_opts *o, sp_pointset *out,
+                            sp_occlude_stats *stats);
+
+/*
+ * All seven stages on frame `frame` of a scene (every object, whatever its
+ * representation, is treated as a wireframe).  d: the display to use (NULL:
+ * sc->display).  *out initialised by the call; free with sp_pointset_free.
+ */
+sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
+                           const sp_display *d, int frame,
+                           const sp_occlude_opts *o, sp_pointset *out,
+                           sp_occlude_stats *stats);
 
 #ifdef __cplusplus
 }

@@ -44,7 +44,12 @@ void sp_mesh_free(sp_mesh *m);
 typedef struct sp_material {
     double ambient, diffuse, specular; /* coefficients (seed eq. 2.1)  */
     double shininess;                  /* specular exponent             */
+    double color[3];                   /* preview tint, linear RGB in
+                                          [0, 1]; not used by holograms */
 } sp_material;
+
+/* Defaults: ambient 0.2, diffuse 0.7, specular 0.3, shininess 20, white. */
+void sp_material_default(sp_material *m);
 
 typedef enum sp_representation {
     SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)     */
@@ -73,7 +78,8 @@ typedef struct sp_xform {
 typedef enum sp_xstep_kind { SP_XS_SCALE, SP_XS_ROTATE, SP_XS_TRANSLATE } sp_xstep_kind;
 typedef struct sp_xstep {
     sp_xstep_kind kind;
-    double v[3];   /* scale factors, or translation (mm)                 */
+    double v[3];   /* scale factors, or translation (mm), or for rotate
+                      the centre of rotation (mm, `about:`, default 0)   */
     char axis;     /* 'x' | 'y' | 'z' for rotate                         */
     double deg;    /* rotate angle, degrees (right-hand rule about axis) */
 } sp_xstep;
@@ -90,6 +96,21 @@ typedef struct sp_object {
     sp_representation representation;
 } sp_object;
 
+/* Options of the preview render (scene key `view:`; see preview.h). */
+typedef struct sp_scene_view {
+    int width, height;      /* pixels (default 800 x 600)                  */
+    int smooth;             /* 0 flat (polygon normal), 1 smooth (vertex
+                               normals interpolated per pixel)             */
+    int wireframe;          /* nonzero: overlay the polygon edges          */
+    int volume;             /* nonzero: draw the hologram's usable volume  */
+    double volume_depth_mm; /* depth of that volume box behind z = 0       */
+    double zoom;            /* 1: the hologram fills ~80% of the image     */
+} sp_scene_view;
+
+/* Defaults: 800 x 600, smooth, no wireframe, volume drawn 60 mm deep,
+ * zoom 1. */
+void sp_scene_view_default(sp_scene_view *v);
+
 typedef struct sp_scene {
     char path[1024];        /* the file it came from, "" if built in       */
     sp_display display;
@@ -99,6 +120,7 @@ typedef struct sp_scene {
     int nlights;
     sp_light *lights;
     int frames;             /* animation frame count, >= 1                 */
+    sp_scene_view view;     /* preview options from `view:`                */
 } sp_scene;
 
 /* Parse a scene file (YAML or JSON).  *sc is initialised by the call; free
@@ -115,6 +137,85 @@ void sp_scene_free(sp_scene *sc);
  * *out is allocated by the call; free with sp_mesh_free. */
 sp_status sp_scene_object_mesh(sp_context *ctx, const sp_scene *sc, int obj,
                                int frame, sp_mesh *out);
+
+/* The model-to-world transform of object `obj` at `frame`:
+ * A^frame * P, with P the placement steps and A the animation steps, each
+ * list composed in the order written (first step acts first). */
+void sp_scene_object_xform(const sp_scene *sc, int obj, int frame,
+                           sp_xform *out);
+
+/* ------------------------------------------------------------------ */
+/* Transforms                                                          */
+/* ------------------------------------------------------------------ */
+
+void sp_xform_identity(sp_xform *t);
+/* out = a * b (b acts first).  out may alias a or b. */
+void sp_xform_mul(const sp_xform *a, const sp_xform *b, sp_xform *out);
+/* The matrix of one step (rotation about v for SP_XS_ROTATE). */
+void sp_xform_step(const sp_xstep *s, sp_xform *out);
+/* Steps composed in order: steps[0] acts first. */
+void sp_xform_steps(const sp_xstep *steps, int n, sp_xform *out);
+sp_vec3 sp_xform_point(const sp_xform *t, sp_vec3 p);
+/* Determinant of the linear 3x3 part (< 0: the transform mirrors). */
+double sp_xform_det3(const sp_xform *t);
+
+/* ------------------------------------------------------------------ */
+/* Meshes: building, normals, files, built-in shapes                   */
+/* All builders initialise *out (free with sp_mesh_free) and compute   */
+/* normals.  Shapes are centred on the origin, axis of symmetry y.     */
+/* ------------------------------------------------------------------ */
+
+/* Polygon and vertex normals from the geometry (Newell; area-weighted). */
+void sp_mesh_compute_normals(sp_mesh *m);
+/* Polygon area (half the length of the Newell vector), mm^2. */
+double sp_mesh_polygon_area(const sp_mesh *m, int p);
+/* Deep copy; *out allocated by the call. */
+sp_status sp_mesh_copy(sp_context *ctx, const sp_mesh *m, sp_mesh *out);
+/* From flat arrays: nverts xyz triples; npolys polygons of counts[p]
+ * indices each, taken in order from `index`.  Checks indices, finite
+ * coordinates and non-zero area (reporting polygon/vertex numbers). */
+sp_status sp_mesh_from_arrays(sp_context *ctx, const double *xyz, int nverts,
+                              const int *counts, int npolys, const int *index,
+                              sp_mesh *out);
+/*
+ * Merge coplanar neighbouring polygons that share an edge (opposite
+ * directions, so equal orientation) when the union is convex: the shared
+ * edge disappears.  `tol_mm`: largest distance of a vertex from the other
+ * polygon's plane; normals must agree within ~0.06 degrees.  Normals are
+ * recomputed.
+ */
+sp_status sp_mesh_merge_coplanar(sp_context *ctx, sp_mesh *m, double tol_mm);
+
+/* A model file through Assimp (OBJ, PLY, STL, OFF, 3DS, Collada, glTF...),
+ * polygons kept; all meshes of the file joined, node transforms applied.
+ * If every face of the file is a triangle, coplanar neighbours are merged.
+ * Faces with fewer than 3 vertices (points, lines) and zero-area faces are
+ * dropped with a warning. */
+sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out);
+
+sp_status sp_mesh_box(sp_context *ctx, double sx, double sy, double sz,
+                      sp_mesh *out);
+/* A single square-cornered plate w x h in the plane z = 0, facing +z. */
+sp_status sp_mesh_plate(sp_context *ctx, double w, double h, sp_mesh *out);
+/* UV sphere: `segments` around y (>= 3), `rings` from pole to pole (>= 2);
+ * quads, with triangle fans at the poles. */
+sp_status sp_mesh_sphere(sp_context *ctx, double radius, int segments,
+                         int rings, sp_mesh *out);
+/* Cylinder along y, height h centred on 0, with n-gon caps when caps. */
+sp_status sp_mesh_cylinder(sp_context *ctx, double radius, double height,
+                           int segments, int caps, sp_mesh *out);
+/* Torus about y: ring radius `major`, tube radius `minor`; `segments`
+ * around the ring, `sides` around the tube. */
+sp_status sp_mesh_torus(sp_context *ctx, double major, double minor,
+                        int segments, int sides, sp_mesh *out);
+/*
+ * Surface of revolution about y of the profile (r[i], y[i]), i < n, with
+ * `segments` steps around.  The outside is on the right of the profile
+ * walked in order in the (r, y) half plane (walking up at r > 0 faces +r).
+ * Points with r == 0 lie on the axis (one shared vertex: triangles).
+ */
+sp_status sp_mesh_revolve(sp_context *ctx, const double *r, const double *y,
+                          int n, int segments, sp_mesh *out);
 
 #ifdef __cplusplus
 }

@@ -1,9 +1,145 @@
-/* cmd_fringe.c -- placeholder until the stage lands; replaced by its owner. */
+/*
+ * cmd_fringe.c -- `scanplane fringe POINTS.hiro -o OUT.{npy,png,raw}...`:
+ * a point file -> the hologram fringe of the display, written in every
+ * format asked for, plus the sidecar <stem>.json.
+ */
 #include "cli/cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_OUTPUTS 16
+
+static const char HELP[] =
+    "usage: scanplane fringe POINTS.hiro -o OUT.{npy,png,raw} [-o ...] [options]\n"
+    "\n"
+    "Computes the hologram fringe pattern of the points in a Hiroshified point file\n"
+    "(seed Appendix A format, see docs) on the display, and writes it. The format of\n"
+    "each output comes from its extension:\n"
+    "  .npy   float32 array (scanplanes x samples), row 0 = top, un-normalised intensity\n"
+    "  .png   greyscale image, intensity mapped to [0, 1] (global per frame)\n"
+    "  .raw   the display's 8-bit stream: line-major, one byte per sample\n"
+    "Next to each output, <stem>.json records the display and the byte mapping.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE  output file (repeatable, at least one)\n"
+    "  --clip P           map the [P, 100-P] percentiles to [0, 255] instead of\n"
+    "                     [min, max] (png and raw; 0 <= P < 50, default 0)\n"
+    "  --png-bits B       8 (default) or 16\n"
+    "%s";
+
+typedef struct {
+    sp_cli_common common;
+    const char *points;
+    const char *outputs[MAX_OUTPUTS];
+    int noutputs;
+    sp_encode_opts enc;
+} fringe_args;
+
+static int parse_number(const char *verb, const char *opt, const char *v, double lo,
+                        double hi, double *out)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v || *end || !(x >= lo && x < hi))
+        return sp_cli_usage(verb, "%s expects a number in [%g, %g), got '%s'", opt, lo, hi, v);
+    *out = x;
+    return 0;
+}
+
+/* Returns -1 to continue, else the exit status. */
+static int parse_args(fringe_args *a, int argc, char **argv)
+{
+    const char *verb = argv[0];
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        int r = sp_cli_common_arg(&a->common, argc, argv, &i);
+        if (r < 0)
+            return 2;
+        if (r > 0)
+            continue;
+        if (sp_cli_is_help(s)) {
+            printf(HELP, SP_CLI_COMMON_HELP);
+            return 0;
+        }
+        int has_value = !strcmp(s, "-o") || !strcmp(s, "--output") || !strcmp(s, "--clip") ||
+                        !strcmp(s, "--png-bits");
+        if (has_value && i + 1 >= argc)
+            return sp_cli_usage(verb, "option %s needs a value", s);
+        if (!strcmp(s, "-o") || !strcmp(s, "--output")) {
+            if (a->noutputs >= MAX_OUTPUTS)
+                return sp_cli_usage(verb, "at most %d outputs", MAX_OUTPUTS);
+            a->outputs[a->noutputs++] = argv[++i];
+        } else if (!strcmp(s, "--clip")) {
+            if (parse_number(verb, s, argv[++i], 0, 50, &a->enc.clip_percentile))
+                return 2;
+        } else if (!strcmp(s, "--png-bits")) {
+            const char *v = argv[++i];
+            if (strcmp(v, "8") && strcmp(v, "16"))
+                return sp_cli_usage(verb, "--png-bits expects 8 or 16, got '%s'", v);
+            a->enc.png_bits = atoi(v);
+        } else if (s[0] == '-' && s[1]) {
+            return sp_cli_usage(verb, "unknown option '%s'", s);
+        } else if (a->points) {
+            return sp_cli_usage(verb, "one point file only (got '%s' and '%s')", a->points, s);
+        } else {
+            a->points = s;
+        }
+    }
+    if (!a->points)
+        return sp_cli_usage(verb, "missing the point file");
+    if (a->noutputs == 0)
+        return sp_cli_usage(verb, "missing an output (-o OUT.npy, .png or .raw)");
+    return -1;
+}
+
+/* Compute the frame of ps on d and write every output.  Lines of ps past
+ * the display must be empty (checked). */
+static int compute_and_write(sp_context *ctx, const sp_display *d, const char *name,
+                             const sp_pointset *ps, const sp_encode_opts *enc,
+                             const char *const *outputs, int n)
+{
+    if (sp_hiro_check_display(ctx, name, ps, d))
+        return sp_cli_error(ctx);
+    sp_pointset view = *ps; /* shallow: the lines that fit the display */
+    if (view.nlines > d->scanplanes)
+        view.nlines = d->scanplanes;
+    size_t count = (size_t)d->scanplanes * (size_t)d->samples;
+    float *frame = malloc(count * sizeof *frame);
+    if (!frame) {
+        sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d frame", d->scanplanes,
+                d->samples);
+        return sp_cli_error(ctx);
+    }
+    sp_status s = sp_fringe_frame(ctx, d, &view, frame);
+    if (!s)
+        s = sp_encode_write(ctx, d, frame, enc, outputs, n);
+    free(frame);
+    if (s)
+        return sp_cli_error(ctx);
+    if (!ctx->quiet)
+        for (int i = 0; i < n; i++)
+            fprintf(stderr, "wrote %s\n", outputs[i]);
+    return 0;
+}
 
 int sp_cmd_fringe(int argc, char **argv)
 {
-    (void)argc;
-    fprintf(stderr, "scanplane %s: this verb is not built yet\n", argv[0]);
-    return 1;
+    fringe_args a;
+    memset(&a, 0, sizeof a);
+    sp_cli_common_init(&a.common);
+    sp_encode_opts_default(&a.enc);
+    int r = parse_args(&a, argc, argv);
+    if (r >= 0)
+        return r;
+    if (sp_cli_common_finish(&a.common))
+        return 1;
+    sp_context *ctx = &a.common.ctx;
+    sp_pointset ps;
+    if (sp_hiro_read(ctx, a.points, &ps))
+        return sp_cli_error(ctx);
+    r = compute_and_write(ctx, &a.common.display, a.points, &ps, &a.enc, a.outputs,
+                          a.noutputs);
+    sp_pointset_free(&ps);
+    return r;
 }

@@ -1,9 +1,205 @@
-/* cmd_occlude.c -- placeholder until the stage lands; replaced by its owner. */
+/*
+ * cmd_occlude.c -- `scanplane occlude`: scene -> point file with visible
+ * regions (OccFilt, docs/occlude.md).  Argument parsing and reporting only;
+ * the work is sp_occlude_scene.
+ */
 #include "cli/cli.h"
+#include "occlude/occlude_cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char HELP[] =
+    "usage: scanplane occlude [SCENE] -o POINTS.hiro [options]\n"
+    "\n"
+    "Occlusion processing for wireframe scenes (the seed's OccFilt): the edges\n"
+    "of every polygon become point sources, one line per scanplane, each with\n"
+    "the hologram regions through which it is visible.  With no SCENE the\n"
+    "built-in tumbling cubes are used.\n"
+    "\n"
+    "  -o, --output FILE  point file to write (required)\n"
+    "  --frame N          animation frame (default 0)\n"
+    "  --all-frames       every frame, to FILE_0000.hiro, FILE_0001.hiro, ...\n"
+    "                     (FILE without its extension)\n"
+    OCC_CLI_OPTS_HELP
+    "  --strict           write the seed's point-file format only\n"
+    "%s";
 
 int sp_cmd_occlude(int argc, char **argv)
 {
-    (void)argc;
-    fprintf(stderr, "scanplane %s: this verb is not built yet\n", argv[0]);
+    sp_cli_common c;
+    sp_cli_common_init(&c);
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    const char *scene = NULL, *out = NULL;
+    int frame = 0, all = 0, strict = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int r = sp_cli_common_arg(&c, argc, argv, &i);
+        if (r < 0)
+            return 2;
+        if (r)
+            continue;
+        r = sp_occ_cli_opts_arg(&o, argc, argv, &i);
+        if (r < 0)
+            return 2;
+        if (r)
+            continue;
+        if (sp_cli_is_help(a)) {
+            printf(HELP, SP_CLI_COMMON_HELP);
+            return 0;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (++i >= argc)
+                return sp_cli_usage(argv[0], "%s needs a file name", a);
+            out = argv[i];
+        } else if (!strcmp(a, "--frame")) {
+            if (++i >= argc || sp_occ_cli_int(argv[i], 0, 1 << 30, &frame))
+                return sp_cli_usage(argv[0], "--frame expects a frame number >= 0");
+        } else if (!strcmp(a, "--all-frames")) {
+            all = 1;
+        } else if (!strcmp(a, "--strict")) {
+            strict = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return sp_cli_usage(argv[0], "unknown option '%s'", a);
+        } else if (!scene) {
+            scene = a;
+        } else {
+            return sp_cli_usage(argv[0], "more than one scene ('%s', '%s')", scene, a);
+        }
+    }
+    if (!out)
+        return sp_cli_usage(argv[0], "an output file is needed (-o POINTS.hiro)");
+    sp_context *ctx = &c.ctx;
+    sp_scene sc;
+    if (sp_occ_cli_load_scene(ctx, scene, &sc))
+        return sp_cli_error(ctx);
+    c.display = sc.display;
+    if (sp_cli_common_finish(&c)) {
+        sp_scene_free(&sc);
+        return 1;
+    }
+    if (!all && frame >= sc.frames) {
+        sp_fail(ctx, SP_ERR_INVALID, "%s: --frame %d, but the scene has %d frame%s",
+                scene ? scene : "default scene", frame, sc.frames, sc.frames == 1 ? "" : "s");
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
+    int f0 = all ? 0 : frame, f1 = all ? sc.frames - 1 : frame, rc = 0;
+    for (int f = f0; f <= f1 && !rc; f++) {
+        char path[4096];
+        if (all)
+            sp_occ_cli_frame_path(path, sizeof path, out, f);
+        else
+            snprintf(path, sizeof path, "%s", out);
+        sp_pointset ps;
+        sp_occlude_stats st;
+        memset(&st, 0, sizeof st);
+        if (sp_occlude_scene(ctx, &sc, &c.display, f, &o, &ps, &st) ||
+            sp_hiro_write(ctx, path, &ps, strict)) {
+            rc = sp_cli_error(ctx);
+        } else if (!ctx->quiet) {
+            fprintf(stderr, "frame %d: ", f);
+            sp_occ_cli_print_stats(stderr, &st, c.display.scanplanes);
+            fprintf(stderr, " -> %s\n", path);
+        }
+        sp_pointset_free(&ps);
+    }
+    sp_scene_free(&sc);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ */
+/* Helpers shared with cmd_render.c and cmd_bench_occlude.c            */
+/* ------------------------------------------------------------------ */
+
+int sp_occ_cli_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+static int parse_mm(const char *s, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end || v != v)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int sp_occ_cli_opts_arg(sp_occlude_opts *o, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i];
+    if (!strcmp(a, "--backface-cull")) {
+        o->backface_cull = 1;
+        return 1;
+    }
+    if (!strcmp(a, "--zero-phase")) {
+        o->random_phase = 0;
+        return 1;
+    }
+    if (!strcmp(a, "--all-pairs")) {
+        o->accelerate = 0;
+        return 1;
+    }
+    double *dst = !strcmp(a, "--z-min")       ? &o->z_min_mm
+                  : !strcmp(a, "--z-max")     ? &o->z_max_mm
+                  : !strcmp(a, "--x-min")     ? &o->x_min_mm
+                  : !strcmp(a, "--x-max")     ? &o->x_max_mm
+                  : !strcmp(a, "--amplitude") ? &o->amplitude
+                                              : NULL;
+    if (!dst && strcmp(a, "--seed"))
+        return 0;
+    if (*i + 1 >= argc) {
+        sp_cli_usage(argv[0], "%s needs a value", a);
+        return -1;
+    }
+    const char *v = argv[++*i];
+    if (!dst) {
+        char *end;
+        unsigned long long s = strtoull(v, &end, 10);
+        if (end == v || *end) {
+            sp_cli_usage(argv[0], "--seed expects a non-negative integer, got '%s'", v);
+            return -1;
+        }
+        o->seed = s;
+        return 1;
+    }
+    if (parse_mm(v, dst)) {
+        sp_cli_usage(argv[0], "%s expects a number, got '%s'", a, v);
+        return -1;
+    }
+    if (dst == &o->z_max_mm && *dst > 0) {
+        sp_cli_usage(argv[0], "--z-max must be <= 0 (points in front of the hologram are not supported)");
+        return -1;
+    }
     return 1;
+}
+
+sp_status sp_occ_cli_load_scene(sp_context *ctx, const char *path, sp_scene *sc)
+{
+    return path ? sp_scene_load(ctx, path, sc) : sp_scene_default(ctx, sc);
+}
+
+void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame)
+{
+    const char *slash = strrchr(base, '/');
+    const char *dot = strrchr(base, '.');
+    if (!dot || (slash && dot < slash) || dot == (slash ? slash + 1 : base))
+        dot = base + strlen(base);
+    snprintf(buf, n, "%.*s_%04d%s", (int)(dot - base), base, frame, dot);
+}
+
+void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
+{
+    fprintf(f, "%zu points from edges, %zu culled, %zu fully occluded, %zu written; "
+               "%zu masks (%.1f per scanplane)",
+            st->points_edges, st->points_culled, st->points_dropped, st->points_out,
+            st->masks, lines > 0 ? (double)st->masks / lines : 0.0);
 }

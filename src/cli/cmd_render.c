@@ -1,9 +1,255 @@
-/* cmd_render.c -- placeholder until the stage lands; replaced by its owner. */
+/*
+ * cmd_render.c -- `scanplane render`: the whole pipeline per frame,
+ * scene -> slice -> occlude -> fringe -> encode, plus the point file, the
+ * preview image and a numerically reconstructed view sweep (GIF).
+ * With no scene it renders the built-in tumbling cubes (the README's first
+ * command).  Argument parsing, file naming and progress only.
+ */
 #include "cli/cli.h"
+#include "occlude/occlude_cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char HELP[] =
+    "usage: scanplane render [SCENE] -o OUTDIR [options]\n"
+    "\n"
+    "Render holograms: for each frame, slice the scene into scanplanes, run the\n"
+    "occlusion filter, compute the fringe pattern and encode it.  With no SCENE\n"
+    "the built-in tumbling cubes (12 frames) are rendered.  Per frame N writes\n"
+    "  OUTDIR/frame_NNNN.npy .png .raw + .json  fringe pattern and its sidecar\n"
+    "  OUTDIR/frame_NNNN.hiro                   the visible points (point file)\n"
+    "  OUTDIR/preview_NNNN.png                  ordinary 2-D preview\n"
+    "  OUTDIR/view_NNNN.gif                     simulated eye views across the\n"
+    "                                           view zone (numerical reconstruction)\n"
+    "\n"
+    "  -o, --output DIR   output directory (created if needed; required)\n"
+    "  --frames SPEC      'all' (default), N, or A-B (inclusive, 0-based)\n"
+    "  --formats LIST     fringe formats, comma separated (default npy,png,raw)\n"
+    "  --no-preview       skip the preview images\n"
+    "  --no-view          skip the view sweeps\n"
+    "  --view-count N     eye positions in each view sweep (default 7)\n"
+    OCC_CLI_OPTS_HELP
+    "%s";
+
+typedef struct render_args {
+    const char *scene, *outdir, *frames, *formats;
+    int preview, view, view_count;
+} render_args;
+
+static int parse_frames(const char *spec, int nframes, int *f0, int *f1)
+{
+    if (!spec || !strcmp(spec, "all")) {
+        *f0 = 0;
+        *f1 = nframes - 1;
+        return 0;
+    }
+    char buf[64];
+    snprintf(buf, sizeof buf, "%s", spec);
+    char *dash = strchr(buf, '-');
+    if (dash)
+        *dash = '\0';
+    if (sp_occ_cli_int(buf, 0, nframes - 1, f0))
+        return -1;
+    if (!dash) {
+        *f1 = *f0;
+        return 0;
+    }
+    return sp_occ_cli_int(dash + 1, *f0, nframes - 1, f1);
+}
+
+/* Mean depth of the visible points: where the view sweep focuses. */
+static double mean_depth(const sp_pointset *ps)
+{
+    double s = 0;
+    size_t n = 0;
+    for (int j = 0; j < ps->nlines; j++)
+        for (int i = 0; i < ps->lines[j].count; i++, n++)
+            s += ps->lines[j].pts[i].z;
+    return n ? s / (double)n : 0.0;
+}
+
+static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float *fr,
+                               const char *stem, const char *formats)
+{
+    if (strlen(stem) > 4096)
+        return sp_fail(ctx, SP_ERR_INVALID, "%.64s...: output path too long", stem);
+    char list[256], paths[8][4200];
+    const char *pp[8];
+    int n = 0;
+    snprintf(list, sizeof list, "%s", formats);
+    for (char *tok = strtok(list, ","); tok && n < 8; tok = strtok(NULL, ",")) {
+        if (strcmp(tok, "npy") && strcmp(tok, "png") && strcmp(tok, "raw"))
+            return sp_fail(ctx, SP_ERR_INVALID, "--formats: unknown format '%s' (npy, png, raw)", tok);
+        snprintf(paths[n], sizeof paths[n], "%s.%s", stem, tok);
+        pp[n] = paths[n];
+        n++;
+    }
+    if (n == 0)
+        return SP_OK;
+    sp_encode_opts eo;
+    sp_encode_opts_default(&eo);
+    return sp_encode_write(ctx, d, fr, &eo, pp, n);
+}
+
+static sp_status write_view_sweep(sp_context *ctx, const sp_display *d, const float *fr,
+                                  double focus, int count, const char *path)
+{
+    sp_view_opts vo;
+    sp_view_opts_default(&vo);
+    vo.focus_mm = focus;
+    double lo, hi;
+    if (sp_view_zone(ctx, d, 0.0, vo.pupil_mm, &lo, &hi)) {
+        /* a display whose view zone is narrower than the pupil: the
+         * fringes are still good, only the sweep is impossible */
+        sp_warn(ctx, "%s not written: %s", path, ctx->error);
+        ctx->error[0] = '\0';
+        return SP_OK;
+    }
+    sp_status st;
+    sp_view_image *ims = calloc((size_t)count, sizeof *ims);
+    if (!ims)
+        return sp_fail(ctx, SP_ERR_NOMEM, "view sweep: out of memory");
+    st = sp_view_sweep(ctx, d, fr, &vo, SP_SWEEP_EYE, lo, hi, count, ims);
+    if (!st)
+        st = sp_view_write_gif(ctx, d, ims, count, path, 0.0, 2.2, 25);
+    for (int k = 0; k < count; k++)
+        sp_view_image_free(&ims[k]);
+    free(ims);
+    return st;
+}
+
+/* One frame: all outputs, or an error naming what failed. */
+static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d,
+                              const sp_occlude_opts *o, const render_args *ra, int f,
+                              float *fr)
+{
+    char stem[4096], path[4200];
+    snprintf(stem, sizeof stem, "%s/frame_%04d", ra->outdir, f);
+    sp_pointset ps;
+    sp_occlude_stats st;
+    memset(&st, 0, sizeof st);
+    sp_status s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
+    if (!s) {
+        snprintf(path, sizeof path, "%s.hiro", stem);
+        s = sp_hiro_write(ctx, path, &ps, 0);
+    }
+    if (!s)
+        s = sp_fringe_frame(ctx, d, &ps, fr);
+    if (!s)
+        s = write_fringes(ctx, d, fr, stem, ra->formats);
+    if (!s && ra->preview) {
+        snprintf(path, sizeof path, "%s/preview_%04d.png", ra->outdir, f);
+        s = sp_preview_write_png(ctx, sc, NULL, f, path);
+    }
+    if (!s && ra->view && sp_pointset_count(&ps) > 0) {
+        snprintf(path, sizeof path, "%s/view_%04d.gif", ra->outdir, f);
+        s = write_view_sweep(ctx, d, fr, mean_depth(&ps), ra->view_count, path);
+    }
+    if (!s && !ctx->quiet) {
+        fprintf(stderr, "frame %d: ", f);
+        sp_occ_cli_print_stats(stderr, &st, d->scanplanes);
+        fputc('\n', stderr);
+    }
+    sp_pointset_free(&ps);
+    return s;
+}
+
+static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *o,
+                      render_args *ra)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int r = sp_cli_common_arg(c, argc, argv, &i);
+        if (!r)
+            r = sp_occ_cli_opts_arg(o, argc, argv, &i);
+        if (r < 0)
+            return 2;
+        if (r)
+            continue;
+        if (sp_cli_is_help(a)) {
+            printf(HELP, SP_CLI_COMMON_HELP);
+            return -1;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output") || !strcmp(a, "--frames") ||
+                   !strcmp(a, "--formats") || !strcmp(a, "--view-count")) {
+            if (++i >= argc)
+                return sp_cli_usage(argv[0], "%s needs a value", a);
+            if (a[1] == 'o' || !strcmp(a, "--output"))
+                ra->outdir = argv[i];
+            else if (!strcmp(a, "--frames"))
+                ra->frames = argv[i];
+            else if (!strcmp(a, "--formats"))
+                ra->formats = argv[i];
+            else if (sp_occ_cli_int(argv[i], 1, 99, &ra->view_count))
+                return sp_cli_usage(argv[0], "--view-count expects 1..99");
+        } else if (!strcmp(a, "--no-preview")) {
+            ra->preview = 0;
+        } else if (!strcmp(a, "--no-view")) {
+            ra->view = 0;
+        } else if (a[0] == '-' && a[1]) {
+            return sp_cli_usage(argv[0], "unknown option '%s'", a);
+        } else if (!ra->scene) {
+            ra->scene = a;
+        } else {
+            return sp_cli_usage(argv[0], "more than one scene ('%s', '%s')", ra->scene, a);
+        }
+    }
+    if (!ra->outdir)
+        return sp_cli_usage(argv[0], "an output directory is needed (-o OUTDIR)");
+    return 0;
+}
 
 int sp_cmd_render(int argc, char **argv)
 {
-    (void)argc;
-    fprintf(stderr, "scanplane %s: this verb is not built yet\n", argv[0]);
-    return 1;
+    sp_cli_common c;
+    sp_cli_common_init(&c);
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    render_args ra = {NULL, NULL, NULL, "npy,png,raw", 1, 1, 7};
+    int r = parse_args(argc, argv, &c, &o, &ra);
+    if (r)
+        return r < 0 ? 0 : r;
+    sp_context *ctx = &c.ctx;
+    sp_scene sc;
+    if (sp_occ_cli_load_scene(ctx, ra.scene, &sc))
+        return sp_cli_error(ctx);
+    c.display = sc.display;
+    int f0, f1, rc = 0;
+    if (sp_cli_common_finish(&c)) {
+        sp_scene_free(&sc);
+        return 1;
+    }
+    sc.display = c.display; /* the preview sees the same display */
+    if (parse_frames(ra.frames, sc.frames, &f0, &f1)) {
+        sp_scene_free(&sc);
+        return sp_cli_usage(argv[0], "--frames expects all, N or A-B within 0..%d", sc.frames - 1);
+    }
+    if (sp_cli_mkdirs(ra.outdir)) {
+        sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output directory", ra.outdir);
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
+    const sp_display *d = &c.display;
+    float *fr = malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
+    if (!fr) {
+        sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a %d x %d frame", d->scanplanes,
+                d->samples);
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
+    for (int f = f0; f <= f1 && !rc; f++) {
+        sp_progress(ctx, "render", (double)(f - f0) / (f1 - f0 + 1));
+        if (render_frame(ctx, &sc, d, &o, &ra, f, fr))
+            rc = sp_cli_error(ctx);
+    }
+    if (!rc) {
+        sp_progress(ctx, "render", 1.0);
+        if (!ctx->quiet)
+            fprintf(stderr, "rendered frames %d..%d into %s/\n", f0, f1, ra.outdir);
+    }
+    free(fr);
+    sp_scene_free(&sc);
+    return rc;
 }

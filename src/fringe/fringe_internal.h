@@ -1,0 +1,98 @@
+/*
+ * fringe_internal.h -- the small interface between the fringe driver
+ * (fringe.c) and its two backends (fringe_ref.c, fringe_fast.c).
+ *
+ * The driver validates emitters, resolves each emitter's sample runs
+ * (contribution range intersected with its visible regions) and composes the
+ * intensity; a backend only accumulates the complex object sum
+ *     U(x_i) = sum_e a_e(x_i) g(r) exp(i (k r + phi - k x_i sin(theta)))
+ * over those runs, into double (reference) or float (fast) accumulators.
+ */
+#ifndef SP_FRINGE_INTERNAL_H
+#define SP_FRINGE_INTERNAL_H
+
+#include "scanplane.h"
+
+/* Display constants every backend needs, computed once per call. */
+typedef struct fr_setup {
+    int samples;
+    double pitch;      /* mm                                         */
+    double k;          /* 2 pi / lambda, rad/mm                      */
+    double sin_theta;  /* reference wave direction                   */
+    double alpha;      /* g(r) = r^alpha: -1, -1/2 or 0              */
+    int full;          /* nonzero: the imaginary part is needed too  */
+    int fast_isa;      /* fast backend build: -1 = widest the CPU runs,
+                          else an FR_ISA_* (tests force each one)     */
+    const sp_display *d;
+} fr_setup;
+
+void fr_setup_init(fr_setup *s, const sp_display *d);
+
+/* x of sample i, as sp_display_sample_x (kept inline for the hot paths). */
+static inline double fr_sample_x(const fr_setup *s, int i)
+{
+    return (i - 0.5 * (s->samples - 1)) * s->pitch;
+}
+
+/*
+ * The visible sample runs of one emitter: the samples x_i with
+ * lo <= x_i <= hi for some [lo, hi] = (contribution range) ∩ (a visible
+ * region).  Usage: fr_runs_begin(...); while (fr_runs_next(&it, &i0, &n)) ...
+ * Runs come out in increasing x, disjoint; n >= 1.
+ */
+typedef struct fr_runs {
+    const fr_setup *s;
+    const sp_emitter *e;
+    double x_lo, x_hi; /* contribution range (mm); empty when x_hi < x_lo */
+    int next_region;   /* index into e->regions, or 0/1 for "whole line" */
+    int last;          /* last sample index handed out, -1 at first  */
+} fr_runs;
+
+/* Returns 0 when the emitter contributes nothing at all. */
+int fr_runs_begin(fr_runs *it, const fr_setup *s, const sp_emitter *e);
+int fr_runs_next(fr_runs *it, int *i0, int *n);
+
+/* Linear amplitude at x (SP_AMP_LINEAR): e->amplitude at x_lo, a_end at x_hi. */
+double fr_linear_amplitude(const sp_emitter *e, double x_lo, double x_hi,
+                           double x);
+
+/*
+ * Per-thread scratch for one line.  Only what the backend, intensity mode
+ * and amplitude kinds need is allocated (untouched pages cost page faults):
+ * reference: dre (unless the caller lends its own double line), dim when
+ * full; fast: fre, fim when full; amp when some emitter has a custom
+ * amplitude.  The others stay NULL.  fr_work_init allocates, fr_work_free
+ * frees what it allocated (and accepts a zeroed struct).
+ */
+typedef struct fr_work {
+    int samples;
+    double *dre, *dim; /* reference accumulators (double)  */
+    float *fre, *fim;  /* fast accumulators (float)        */
+    float *amp;        /* custom amplitude run buffer      */
+    int own_dre;       /* dre was allocated here           */
+} fr_work;
+
+/* lend_dre: a caller's double line used as dre (reference only), or NULL. */
+sp_status fr_work_init(fr_work *w, int samples, sp_backend backend, int full,
+                       int custom, double *lend_dre);
+void fr_work_free(fr_work *w);
+
+/*
+ * Backends: add every emitter of `line` into the accumulators of w
+ * (re always; im when s->full), which the caller has zeroed.  Emitters are
+ * already validated.  Thread-safe on separate work structs.
+ */
+void fr_accumulate_reference(const fr_setup *s, const sp_line *line,
+                             fr_work *w);
+void fr_accumulate_fast(const fr_setup *s, const sp_line *line, fr_work *w);
+
+/* The fast backend's builds (fringe_fast.c). */
+enum { FR_ISA_BASE = 0, FR_ISA_V3 = 1, FR_ISA_V4 = 2 };
+int fr_fast_isa_available(int isa);    /* 1 when this CPU runs it       */
+const char *fr_fast_isa_name(int isa); /* static string                 */
+/* sp_fringe_line with the fast backend forced to build `isa` (for tests and
+ * the benchmark); SP_ERR_UNSUPPORTED when this CPU does not run it. */
+sp_status fr_fringe_line_isa(sp_context *ctx, const sp_display *d,
+                             const sp_line *line, int isa, double *out);
+
+#endif

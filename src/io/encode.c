@@ -1,0 +1,661 @@
+/*
+ * encode.c -- fringe frames to files and back.
+ *
+ * A frame is d->scanplanes x d->samples floats, frame[j * samples + i] =
+ * intensity of sample i (x_i = (i - (N-1)/2) pitch) of scanplane j (row 0 =
+ * the top line), un-normalised (bipolar: may be negative).
+ *   .npy  float32, shape (scanplanes, samples), C order, the values as is.
+ *   .raw  the display's 8-bit stream: line-major, one byte per sample,
+ *         byte = floor(255 clamp((I - lo)/(hi - lo), 0, 1) + 0.5).
+ *   .png  greyscale, 8 or 16 bit, the same mapping with 255 -> 65535.
+ * lo/hi are global per frame (sp_encode_range).  Each call writes the
+ * sidecar <stem>.json, loadable by sp_display_load:
+ *   {"format": "scanplane-fringe", "version": 1, "display": {...},
+ *    "files": {"<basename>": {"encoding": "npy"|"png8"|"png16"|"raw8",
+ *                             "lo": L, "hi": H}}}
+ * and each PNG carries the same facts in tEXt chunks (scanplane:encoding,
+ * scanplane:lo, scanplane:hi, scanplane:display:<key>).
+ */
+#include "core/yaml.h"
+#include "io/io_internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+void sp_encode_opts_default(sp_encode_opts *o)
+{
+    o->clip_percentile = 0.0;
+    o->png_bits = 8;
+}
+
+/* ---- the byte mapping ------------------------------------------------- */
+
+unsigned sp_encode_level(double v, double lo, double hi, unsigned maxv)
+{
+    if (!(hi > lo))
+        return 0;
+    double t = (v - lo) / (hi - lo);
+    t = t > 0 ? (t < 1 ? t : 1) : 0;
+    return (unsigned)floor(maxv * t + 0.5);
+}
+
+double sp_decode_level(unsigned level, double lo, double hi, unsigned maxv)
+{
+    if (!(hi > lo))
+        return lo;
+    return lo + (double)level / maxv * (hi - lo);
+}
+
+static void swap_f(float *a, float *b)
+{
+    float t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* Quickselect: reorder v so that v[k] is the k-th smallest, smaller ones
+ * before it, larger after (expected O(n), median-of-three pivots). */
+static void select_kth(float *v, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (hi > lo) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (v[mid] < v[lo])
+            swap_f(&v[mid], &v[lo]);
+        if (v[hi] < v[lo])
+            swap_f(&v[hi], &v[lo]);
+        if (v[hi] < v[mid])
+            swap_f(&v[hi], &v[mid]);
+        float pivot = v[mid];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot)
+                i++;
+            while (v[j] > pivot)
+                j--;
+            if (i <= j) {
+                swap_f(&v[i], &v[j]);
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return;
+    }
+}
+
+/* The q-th percentile (0..100) of v (reordered), numpy "linear" rule. */
+static double percentile(float *v, size_t n, double q)
+{
+    double pos = q / 100.0 * (double)(n - 1);
+    size_t k = (size_t)floor(pos);
+    if (k >= n - 1)
+        k = n - 1;
+    select_kth(v, n, k);
+    double a = v[k], frac = pos - (double)k;
+    if (frac <= 0 || k + 1 >= n)
+        return a;
+    float b = v[k + 1];
+    for (size_t i = k + 2; i < n; i++) /* the next order statistic */
+        if (v[i] < b)
+            b = v[i];
+    return a + frac * ((double)b - a);
+}
+
+sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
+                          double clip_percentile, double *lo, double *hi)
+{
+    if (!frame || n == 0)
+        return sp_fail(ctx, SP_ERR_INVALID, "encode: empty frame");
+    if (!(clip_percentile >= 0 && clip_percentile < 50))
+        return sp_fail(ctx, SP_ERR_INVALID, "clip percentile must be in [0, 50), got %g",
+                       clip_percentile);
+    double mn = frame[0], mx = frame[0];
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(frame[i]))
+            return sp_fail(ctx, SP_ERR_RANGE, "encode: sample %zu of the frame is not finite",
+                           i);
+        mn = frame[i] < mn ? frame[i] : mn;
+        mx = frame[i] > mx ? frame[i] : mx;
+    }
+    if (clip_percentile == 0) {
+        *lo = mn;
+        *hi = mx;
+        return SP_OK;
+    }
+    float *copy = malloc(n * sizeof *copy);
+    if (!copy)
+        return sp_fail(ctx, SP_ERR_NOMEM, "encode: out of memory for percentiles");
+    memcpy(copy, frame, n * sizeof *copy);
+    *lo = percentile(copy, n, clip_percentile);
+    *hi = percentile(copy, n, 100.0 - clip_percentile);
+    free(copy);
+    return SP_OK;
+}
+
+/* ---- paths ------------------------------------------------------------ */
+
+typedef enum { ENC_NONE, ENC_NPY, ENC_PNG, ENC_RAW } enc_kind;
+
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+/* Pointer to the extension's dot in path, or NULL. */
+static const char *ext_dot(const char *path)
+{
+    const char *b = base_name(path);
+    const char *dot = strrchr(b, '.');
+    return dot && dot != b ? dot : NULL;
+}
+
+static enc_kind kind_of(const char *path)
+{
+    const char *e = ext_dot(path);
+    if (!e)
+        return ENC_NONE;
+    if (!strcasecmp(e, ".npy"))
+        return ENC_NPY;
+    if (!strcasecmp(e, ".png"))
+        return ENC_PNG;
+    if (!strcasecmp(e, ".raw"))
+        return ENC_RAW;
+    return ENC_NONE;
+}
+
+static int sidecar_path(const char *path, char *out, size_t n)
+{
+    const char *e = ext_dot(path);
+    size_t stem = e ? (size_t)(e - path) : strlen(path);
+    return snprintf(out, n, "%.*s.json", (int)stem, path) < (int)n ? 0 : -1;
+}
+
+static const char *enc_name(enc_kind k, int bits)
+{
+    return k == ENC_NPY ? "npy" : k == ENC_RAW ? "raw8" : bits == 16 ? "png16" : "png8";
+}
+
+/* ---- writers ---------------------------------------------------------- */
+
+static sp_status write_raw(sp_context *ctx, const char *path, const float *frame, size_t n,
+                           double lo, double hi)
+{
+    sp_atomic_file a;
+    sp_status s = sp_atomic_open(ctx, &a, path);
+    if (s)
+        return s;
+    unsigned char buf[8192];
+    int ok = 1;
+    for (size_t at = 0; ok && at < n; at += sizeof buf) {
+        size_t m = n - at < sizeof buf ? n - at : sizeof buf;
+        for (size_t i = 0; i < m; i++)
+            buf[i] = (unsigned char)sp_encode_level(frame[at + i], lo, hi, 255);
+        ok = fwrite(buf, 1, m, a.f) == m;
+    }
+    if (!ok) {
+        sp_atomic_close(ctx, &a, 0);
+        return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+    }
+    return sp_atomic_close(ctx, &a, 1);
+}
+
+/* The display as (key, value) text pairs, taken from its JSON form so the
+ * key names stay those of sp_display_write_json. */
+typedef struct {
+    int n;
+    char keys[24][48];
+    char values[24][64];
+} kv_list;
+
+static void display_pairs(const sp_display *d, kv_list *kv)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    kv->n = 0;
+    FILE *m = open_memstream(&buf, &len);
+    if (!m)
+        return;
+    sp_display_write_json(d, m, 0);
+    fclose(m);
+    char *save = NULL;
+    for (char *line = strtok_r(buf, "\n", &save); line && kv->n < 24;
+         line = strtok_r(NULL, "\n", &save)) {
+        char *k0 = strchr(line, '"'), *k1 = k0 ? strchr(k0 + 1, '"') : NULL;
+        char *colon = k1 ? strchr(k1, ':') : NULL;
+        if (!colon)
+            continue;
+        char *v = colon + 1;
+        while (*v == ' ' || *v == '"')
+            v++;
+        size_t vl = strlen(v);
+        while (vl && (v[vl - 1] == ',' || v[vl - 1] == '"' || v[vl - 1] == ' '))
+            vl--;
+        snprintf(kv->keys[kv->n], sizeof kv->keys[0], "%.*s", (int)(k1 - k0 - 1), k0 + 1);
+        snprintf(kv->values[kv->n], sizeof kv->values[0], "%.*s", (int)vl, v);
+        kv->n++;
+    }
+    free(buf);
+}
+
+static sp_status write_png(sp_context *ctx, const sp_display *d, const char *path,
+                           const float *frame, size_t n, double lo, double hi, int bits)
+{
+    unsigned maxv = bits == 16 ? 65535u : 255u;
+    float *v = malloc(n * sizeof *v);
+    if (!v)
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    /* Pass exact level / maxv so that the PNG writer's rounding lands on the
+     * same level as the raw mapping. */
+    for (size_t i = 0; i < n; i++)
+        v[i] = (float)((double)sp_encode_level(frame[i], lo, hi, maxv) / maxv);
+    kv_list kv;
+    display_pairs(d, &kv);
+    enum { FIXED = 5 };
+    char keybuf[24][80], lo_s[40], hi_s[40];
+    const char *keys[FIXED + 24], *vals[FIXED + 24];
+    snprintf(lo_s, sizeof lo_s, "%.17g", lo);
+    snprintf(hi_s, sizeof hi_s, "%.17g", hi);
+    keys[0] = "Software", vals[0] = "scanplane";
+    keys[1] = "scanplane:format", vals[1] = "scanplane-fringe 1";
+    keys[2] = "scanplane:encoding", vals[2] = enc_name(ENC_PNG, bits);
+    keys[3] = "scanplane:lo", vals[3] = lo_s;
+    keys[4] = "scanplane:hi", vals[4] = hi_s;
+    for (int i = 0; i < kv.n; i++) {
+        snprintf(keybuf[i], sizeof keybuf[i], "scanplane:display:%s", kv.keys[i]);
+        keys[FIXED + i] = keybuf[i];
+        vals[FIXED + i] = kv.values[i];
+    }
+    sp_status s = sp_png_write_gray(ctx, path, v, d->scanplanes, d->samples, bits, keys, vals,
+                                    FIXED + kv.n);
+    free(v);
+    return s;
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+static int displays_equal(const sp_display *a, const sp_display *b)
+{
+    return a->scanplanes == b->scanplanes && a->samples == b->samples &&
+           a->pitch_mm == b->pitch_mm && a->wavelength_nm == b->wavelength_nm &&
+           a->reference_angle_deg == b->reference_angle_deg &&
+           a->scanplane_spacing_mm == b->scanplane_spacing_mm &&
+           a->viewer_distance_mm == b->viewer_distance_mm && a->falloff == b->falloff &&
+           a->intensity == b->intensity && a->reference_amplitude == b->reference_amplitude &&
+           a->nyquist == b->nyquist;
+}
+
+/* 1 when basename `name` is one of the paths written now under `side`. */
+static int written_now(const char *side, const char *name, const char *const *paths, int n)
+{
+    for (int i = 0; i < n; i++) {
+        char other[4096];
+        if (!sidecar_path(paths[i], other, sizeof other) && !strcmp(other, side) &&
+            !strcmp(base_name(paths[i]), name))
+            return 1;
+    }
+    return 0;
+}
+
+/* Entries of an existing sidecar `side` for files not written now, kept
+ * when that sidecar describes the same display and the file still exists
+ * (so writing out.png after out.npy keeps out.npy readable).  Writes them
+ * to f after a comma when *first is 0; anything unreadable is dropped. */
+static void keep_old_entries(FILE *f, const sp_display *d, const char *side,
+                             const char *const *paths, int n, int *first)
+{
+    sp_context scratch; /* failures here are not errors of this write */
+    sp_context_init(&scratch);
+    sp_display old;
+    sp_display_default(&old);
+    FILE *probe = fopen(side, "rb");
+    if (!probe)
+        return;
+    fclose(probe);
+    struct fy_document *doc = NULL;
+    if (sp_display_load(&scratch, &old, side) || !displays_equal(&old, d) ||
+        sp_yaml_load(&scratch, side, &doc))
+        return;
+    struct fy_node *root = fy_document_root(doc);
+    struct fy_node *files = root && fy_node_is_mapping(root)
+                                ? fy_node_mapping_lookup_by_string(root, "files", -1)
+                                : NULL;
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while (files && fy_node_is_mapping(files) && (p = fy_node_mapping_iterate(files, &it))) {
+        char name[1024], enc[16], dir[4096], full[4096];
+        struct fy_node *v = fy_node_pair_value(p);
+        double lo, hi;
+        sp_yaml_key(p, name, sizeof name);
+        if (!name[0] || strchr(name, '/') || written_now(side, name, paths, n) || !v ||
+            !fy_node_is_mapping(v) ||
+            sp_yaml_text(&scratch, side, fy_node_mapping_lookup_by_string(v, "encoding", -1),
+                         "encoding", enc, sizeof enc) ||
+            sp_yaml_double(&scratch, side, fy_node_mapping_lookup_by_string(v, "lo", -1), "lo",
+                           &lo) ||
+            sp_yaml_double(&scratch, side, fy_node_mapping_lookup_by_string(v, "hi", -1), "hi",
+                           &hi))
+            continue;
+        snprintf(dir, sizeof dir, "%.*s", (int)(base_name(side) - side), side);
+        if (snprintf(full, sizeof full, "%s%s", dir, name) >= (int)sizeof full ||
+            !(probe = fopen(full, "rb")))
+            continue;
+        fclose(probe);
+        fprintf(f, "%s\n    ", *first ? "" : ",");
+        json_string(f, name);
+        fprintf(f, ": {\"encoding\": ");
+        json_string(f, enc);
+        fprintf(f, ", \"lo\": %.17g, \"hi\": %.17g}", lo, hi);
+        *first = 0;
+    }
+    fy_document_destroy(doc);
+}
+
+/* The sidecar of every path in paths[] whose sidecar is `side`. */
+static sp_status write_sidecar(sp_context *ctx, const sp_display *d, const char *side,
+                               const char *const *paths, int n, int bits, double lo,
+                               double hi)
+{
+    sp_atomic_file a;
+    sp_status s = sp_atomic_open(ctx, &a, side);
+    if (s)
+        return s;
+    FILE *f = a.f;
+    fprintf(f, "{\n  \"format\": \"scanplane-fringe\",\n  \"version\": 1,\n  \"display\": ");
+    sp_display_write_json(d, f, 4);
+    fprintf(f, ",\n  \"files\": {");
+    int first = 1;
+    for (int i = 0; i < n; i++) {
+        char other[4096];
+        if (sidecar_path(paths[i], other, sizeof other) || strcmp(other, side))
+            continue;
+        fprintf(f, "%s\n    ", first ? "" : ",");
+        json_string(f, base_name(paths[i]));
+        fprintf(f, ": {\"encoding\": \"%s\", \"lo\": %.17g, \"hi\": %.17g}",
+                enc_name(kind_of(paths[i]), bits), lo, hi);
+        first = 0;
+    }
+    keep_old_entries(f, d, side, paths, n, &first);
+    fprintf(f, "\n  }\n}\n");
+    return sp_atomic_close(ctx, &a, 1);
+}
+
+static sp_status check_outputs(sp_context *ctx, const char *const *paths, int n)
+{
+    if (n < 1 || !paths)
+        return sp_fail(ctx, SP_ERR_INVALID, "encode: no output path");
+    for (int i = 0; i < n; i++) {
+        char side[4096];
+        if (!paths[i] || kind_of(paths[i]) == ENC_NONE)
+            return sp_fail(ctx, SP_ERR_INVALID,
+                           "%s: unknown output format (use .npy, .png or .raw)",
+                           paths[i] ? paths[i] : "(null)");
+        if (sidecar_path(paths[i], side, sizeof side))
+            return sp_fail(ctx, SP_ERR_INVALID, "%s: path too long", paths[i]);
+    }
+    return SP_OK;
+}
+
+sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *frame,
+                          const sp_encode_opts *o, const char *const *paths, int n)
+{
+    sp_encode_opts def;
+    sp_encode_opts_default(&def);
+    if (!o)
+        o = &def;
+    sp_status s = check_outputs(ctx, paths, n);
+    if (s)
+        return s;
+    if (o->png_bits != 8 && o->png_bits != 16)
+        return sp_fail(ctx, SP_ERR_INVALID, "PNG bits must be 8 or 16, got %d", o->png_bits);
+    if (!d || d->scanplanes < 1 || d->samples < 1)
+        return sp_fail(ctx, SP_ERR_INVALID, "encode: display has no samples");
+    size_t count = (size_t)d->scanplanes * (size_t)d->samples;
+    double lo, hi;
+    if ((s = sp_encode_range(ctx, frame, count, o->clip_percentile, &lo, &hi)))
+        return s;
+    for (int i = 0; i < n && !s; i++) {
+        sp_progress(ctx, "encode", (double)i / n);
+        switch (kind_of(paths[i])) {
+        case ENC_NPY:
+            s = sp_npy_write_f32(ctx, paths[i], frame, d->scanplanes, d->samples);
+            break;
+        case ENC_PNG:
+            s = write_png(ctx, d, paths[i], frame, count, lo, hi, o->png_bits);
+            break;
+        default:
+            s = write_raw(ctx, paths[i], frame, count, lo, hi);
+            break;
+        }
+    }
+    /* One sidecar per distinct stem, written once. */
+    for (int i = 0; i < n && !s; i++) {
+        char side[4096], prev[4096];
+        int seen = 0;
+        sidecar_path(paths[i], side, sizeof side);
+        for (int k = 0; k < i && !seen; k++)
+            seen = !sidecar_path(paths[k], prev, sizeof prev) && !strcmp(prev, side);
+        if (!seen)
+            s = write_sidecar(ctx, d, side, paths, n, o->png_bits, lo, hi);
+    }
+    if (!s)
+        sp_progress(ctx, "encode", 1.0);
+    return s;
+}
+
+/* ---- reading back ----------------------------------------------------- */
+
+typedef struct {
+    int have;          /* a sidecar entry for this file was found */
+    char encoding[16];
+    double lo, hi;
+} file_info;
+
+/* Look `path` up in its sidecar (if the sidecar exists): display into *d,
+ * mapping into *fi.  A missing sidecar is not an error (fi->have = 0). */
+static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
+                              file_info *fi)
+{
+    char side[4096];
+    memset(fi, 0, sizeof *fi);
+    if (sidecar_path(path, side, sizeof side))
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: path too long", path);
+    FILE *probe = fopen(side, "rb");
+    if (!probe)
+        return SP_OK;
+    fclose(probe);
+    struct fy_document *doc = NULL;
+    sp_status s = sp_yaml_load(ctx, side, &doc);
+    if (s)
+        return s;
+    struct fy_node *root = fy_document_root(doc);
+    struct fy_node *fmt = root && fy_node_is_mapping(root)
+                              ? fy_node_mapping_lookup_by_string(root, "format", -1)
+                              : NULL;
+    const char *fs = fmt && fy_node_is_scalar(fmt) ? fy_node_get_scalar0(fmt) : NULL;
+    struct fy_node *files = root && fy_node_is_mapping(root)
+                                ? fy_node_mapping_lookup_by_string(root, "files", -1)
+                                : NULL;
+    struct fy_node *entry = files && fy_node_is_mapping(files)
+                                ? fy_node_mapping_lookup_by_string(files, base_name(path), -1)
+                                : NULL;
+    if (!fs || strcmp(fs, "scanplane-fringe"))
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: not a scanplane fringe sidecar (no \"format\": "
+                    "\"scanplane-fringe\")", side);
+    else if (!entry || !fy_node_is_mapping(entry))
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: no entry for '%s' under \"files\"", side,
+                    base_name(path));
+    struct fy_node *enc = s ? NULL : fy_node_mapping_lookup_by_string(entry, "encoding", -1);
+    if (!s)
+        s = sp_yaml_text(ctx, side, enc, "encoding", fi->encoding, sizeof fi->encoding);
+    if (!s)
+        s = sp_yaml_double(ctx, side, fy_node_mapping_lookup_by_string(entry, "lo", -1), "lo",
+                           &fi->lo);
+    if (!s)
+        s = sp_yaml_double(ctx, side, fy_node_mapping_lookup_by_string(entry, "hi", -1), "hi",
+                           &fi->hi);
+    fy_document_destroy(doc);
+    if (!s)
+        s = sp_display_load(ctx, d, side);
+    fi->have = !s;
+    return s;
+}
+
+static sp_status check_shape(sp_context *ctx, const char *path, const sp_display *d, int rows,
+                             int cols)
+{
+    if (rows != d->scanplanes || cols != d->samples)
+        return sp_fail(ctx, SP_ERR_PARSE,
+                       "%s: %d x %d samples, but its display says %d scanplanes x %d samples",
+                       path, rows, cols, d->scanplanes, d->samples);
+    return SP_OK;
+}
+
+/* Mapping and display from the PNG's own text chunks. */
+static sp_status png_text_info(sp_context *ctx, const char *path, const sp_png_image *im,
+                               sp_display *d, file_info *fi)
+{
+    int have_lo = 0, have_hi = 0;
+    for (int t = 0; t < im->ntext; t++) {
+        const char *k = im->keys[t], *v = im->values[t];
+        if (!strcmp(k, "scanplane:lo"))
+            have_lo = sp_parse_double(v, &fi->lo);
+        else if (!strcmp(k, "scanplane:hi"))
+            have_hi = sp_parse_double(v, &fi->hi);
+        else if (!strcmp(k, "scanplane:encoding"))
+            snprintf(fi->encoding, sizeof fi->encoding, "%s", v);
+        else if (!strncmp(k, "scanplane:display:", 18) &&
+                 sp_display_set(ctx, d, k + 18, v)) {
+            char msg[SP_ERROR_MAX];
+            snprintf(msg, sizeof msg, "%s", ctx->error);
+            return sp_fail(ctx, SP_ERR_PARSE, "%s: PNG text %s: %s", path, k, msg);
+        }
+    }
+    if (!have_lo || !have_hi)
+        return sp_fail(ctx, SP_ERR_PARSE,
+                       "%s: no sidecar and no scanplane:lo/hi text chunks: cannot map grey "
+                       "levels back to intensity", path);
+    fi->have = 1;
+    return SP_OK;
+}
+
+static sp_status read_png_frame(sp_context *ctx, const char *path, sp_display *d,
+                                file_info *fi, float **frame, int *rows, int *cols)
+{
+    sp_png_image im;
+    sp_status s = sp_png_read_gray(ctx, path, &im);
+    if (!s && !fi->have)
+        s = png_text_info(ctx, path, &im, d, fi);
+    if (!s && strcmp(fi->encoding, im.bits == 16 ? "png16" : "png8"))
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: a %d-bit PNG, but its record says encoding '%s'",
+                    path, im.bits, fi->encoding);
+    if (!s)
+        s = check_shape(ctx, path, d, im.rows, im.cols);
+    size_t n = s ? 0 : (size_t)im.rows * (size_t)im.cols;
+    if (!s && !(*frame = malloc(n * sizeof **frame)))
+        s = sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    unsigned maxv = im.bits == 16 ? 65535u : 255u;
+    for (size_t i = 0; !s && i < n; i++)
+        (*frame)[i] = (float)sp_decode_level(sp_png_pixel(&im, (int)(i / (size_t)im.cols),
+                                                          (int)(i % (size_t)im.cols)),
+                                             fi->lo, fi->hi, maxv);
+    if (!s) {
+        *rows = im.rows;
+        *cols = im.cols;
+    }
+    sp_png_image_free(&im);
+    return s;
+}
+
+static sp_status read_raw_frame(sp_context *ctx, const char *path, const sp_display *d,
+                                const file_info *fi, float **frame)
+{
+    if (!fi->have)
+        return sp_fail(ctx, SP_ERR_IO,
+                       "%s: a .raw file needs its sidecar (same stem, .json) for its size and "
+                       "mapping", path);
+    if (strcmp(fi->encoding, "raw8"))
+        return sp_fail(ctx, SP_ERR_PARSE, "%s: sidecar says encoding '%s', expected raw8", path,
+                       fi->encoding);
+    size_t n = (size_t)d->scanplanes * (size_t)d->samples;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    unsigned char *b = malloc(n + 1);
+    *frame = malloc(n * sizeof **frame);
+    size_t got = b ? fread(b, 1, n + 1, f) : 0;
+    fclose(f);
+    sp_status s = SP_OK;
+    if (!b || !*frame)
+        s = sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    else if (got != n)
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: %s bytes, expected %d x %d = %zu", path,
+                    got > n ? "more than" : "fewer", d->scanplanes, d->samples, n);
+    for (size_t i = 0; !s && i < n; i++)
+        (*frame)[i] = (float)sp_decode_level(b[i], fi->lo, fi->hi, 255);
+    free(b);
+    return s;
+}
+
+sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *rows,
+                         int *cols, sp_display *d)
+{
+    *frame = NULL;
+    sp_display_default(d);
+    enc_kind k = kind_of(path);
+    if (k == ENC_NONE)
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "%s: unknown fringe file format (use .npy, .png or .raw)", path);
+    file_info fi;
+    sp_status s = read_sidecar(ctx, path, d, &fi);
+    if (s)
+        return s;
+    if (k == ENC_NPY) {
+        if (fi.have && strcmp(fi.encoding, "npy"))
+            return sp_fail(ctx, SP_ERR_PARSE, "%s: sidecar says encoding '%s', expected npy",
+                           path, fi.encoding);
+        s = sp_npy_read_f32(ctx, path, frame, rows, cols);
+        if (!s && !fi.have) {
+            /* No record: the default display, sized to the array. */
+            sp_warn(ctx, "%s: no sidecar, assuming the default display", path);
+            d->scanplanes = *rows;
+            d->samples = *cols;
+        }
+        if (!s)
+            s = check_shape(ctx, path, d, *rows, *cols);
+    } else if (k == ENC_PNG) {
+        s = read_png_frame(ctx, path, d, &fi, frame, rows, cols);
+    } else {
+        s = read_raw_frame(ctx, path, d, &fi, frame);
+        *rows = d->scanplanes;
+        *cols = d->samples;
+    }
+    if (s) {
+        free(*frame);
+        *frame = NULL;
+    }
+    return s;
+}

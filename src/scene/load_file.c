@@ -1,0 +1,132 @@
+/*
+ * load_file.c -- model files through Assimp's C API.
+ *
+ * Imported with aiProcess_JoinIdenticalVertices (shared vertices, so that
+ * faces know their neighbours) and aiProcess_PreTransformVertices (node
+ * transforms applied, one flat list of meshes), and deliberately without
+ * aiProcess_Triangulate, so that a quad stays a quad.  Assimp's normals are
+ * not used (its smoothing is wrong for PLY and OFF, assimp issue #4692):
+ * sp_mesh_compute_normals recomputes them.  When every face of the file is
+ * a triangle (STL, and many OBJ/PLY exports), coplanar neighbours are
+ * merged back into convex polygons.
+ */
+#include "scene/scene_internal.h"
+
+#include <assimp/cimport.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    int dropped_small;  /* points and lines */
+    int dropped_zero;   /* zero-area faces */
+    int all_triangles;
+} load_stats;
+
+static sp_status append_mesh(sp_context *ctx, const char *path,
+                             const struct aiMesh *am, sp_mesh_builder *b,
+                             load_stats *st)
+{
+    int base = b->m.nverts;
+    sp_status s = SP_OK;
+    for (unsigned v = 0; v < am->mNumVertices && !s; v++) {
+        struct aiVector3D p = am->mVertices[v];
+        if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z))
+            return sp_fail(ctx, SP_ERR_INVALID,
+                           "%s: vertex %u of mesh '%s' has a non-finite coordinate",
+                           path, v, am->mName.data);
+        s = sp_mb_vertex(ctx, b, p.x, p.y, p.z);
+    }
+    int idx[64];
+    for (unsigned f = 0; f < am->mNumFaces && !s; f++) {
+        const struct aiFace *face = &am->mFaces[f];
+        if (face->mNumIndices < 3) {
+            st->dropped_small++;
+            continue;
+        }
+        if (face->mNumIndices != 3)
+            st->all_triangles = 0;
+        int n = (int)face->mNumIndices;
+        int *ix = n <= 64 ? idx : malloc((size_t)n * sizeof(int));
+        if (!ix)
+            return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+        for (int k = 0; k < n && !s; k++) {
+            if (face->mIndices[k] >= am->mNumVertices)
+                s = sp_fail(ctx, SP_ERR_INVALID, "%s: face %u has a bad vertex index",
+                            path, f);
+            ix[k] = base + (int)face->mIndices[k];
+        }
+        if (!s)
+            s = sp_mb_polygon(ctx, b, ix, n);
+        if (ix != idx)
+            free(ix);
+    }
+    return s;
+}
+
+/* Remove zero-area polygons (dropped rather than failed on: scanned
+ * models may carry a few). */
+static void drop_zero_area(sp_mesh *m, load_stats *st)
+{
+    double d = sp_mesh_diagonal(m);
+    int out = 0, o = 0;
+    for (int p = 0; p < m->npolys; p++) {
+        if (sp_mesh_polygon_area(m, p) <= 1e-12 * d * d) {
+            st->dropped_zero++;
+            continue;
+        }
+        int start = m->poly_start[p], n = m->poly_count[p];
+        memmove(m->index + o, m->index + start, (size_t)n * sizeof(int));
+        m->poly_start[out] = o;
+        m->poly_count[out] = n;
+        o += n;
+        out++;
+    }
+    m->npolys = out;
+}
+
+sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
+{
+    memset(out, 0, sizeof *out);
+    FILE *probe = fopen(path, "rb");
+    if (!probe)
+        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open model file: %s", path,
+                       strerror(errno));
+    fclose(probe);
+    const struct aiScene *as = aiImportFile(
+        path, aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+    if (!as)
+        return sp_fail(ctx, SP_ERR_PARSE, "%s: cannot read model: %s", path,
+                       aiGetErrorString());
+    sp_mesh_builder b;
+    sp_mb_init(&b);
+    load_stats st = {0, 0, 1};
+    sp_status s = SP_OK;
+    for (unsigned i = 0; i < as->mNumMeshes && !s; i++)
+        s = append_mesh(ctx, path, as->mMeshes[i], &b, &st);
+    aiReleaseImport(as);
+    if (!s && b.m.npolys == 0)
+        s = sp_fail(ctx, SP_ERR_INVALID, "%s: the model has no polygons", path);
+    if (!s)
+        drop_zero_area(&b.m, &st);
+    if (!s && b.m.npolys == 0)
+        s = sp_fail(ctx, SP_ERR_INVALID, "%s: every polygon of the model is degenerate", path);
+    if (!s)
+        s = sp_mb_finish(ctx, &b, out);
+    else
+        sp_mb_free(&b);
+    if (!s && st.all_triangles)
+        s = sp_mesh_merge_coplanar(ctx, out, 1e-7 * sp_mesh_diagonal(out));
+    if (s) {
+        sp_mesh_free(out);
+        return s;
+    }
+    if (st.dropped_small || st.dropped_zero)
+        sp_warn(ctx, "%s: dropped %d point/line primitives and %d zero-area faces",
+                path, st.dropped_small, st.dropped_zero);
+    return SP_OK;
+}

@@ -1,0 +1,314 @@
+/*
+ * slice_masks.c -- stages 3 and 4 of OccFilt (seed Appendix A,
+ * OccFiltPreProcess and OccFiltExtractObstructors): faces -> obstructor
+ * masks, the segments where each face cuts each scanplane.
+ *
+ * Stage 3: each object's bounding box gives the range of scanplanes it
+ * crosses; objects are sorted by the scanplane where they start, so each
+ * scanplane visits only the objects that cross it (and, inside an object,
+ * only the polygons whose own y range holds the scanplane).
+ *
+ * Stage 4, one polygon at height y, with s_k = y_k - y (|s_k| <= eps snaps
+ * to 0, the vertex lies on the scanplane):
+ *   - all s_k = 0: the face lies in the scanplane; its boundary edges are
+ *     the masks (for a point outside the face they cast the face's shadow);
+ *   - convex face: the cross-section {q in face : q.y = y} is the closed
+ *     segment between the extreme points of {vertices with s = 0} and
+ *     {edge crossings with s_a s_b < 0};
+ *   - non-convex face: crossings with the usual half-open rule (s = 0 counts
+ *     as above), sorted along the line and paired.
+ * A crossing is computed with the edge's ends in a fixed order so that two
+ * faces sharing an edge get bit-identical mask ends (their shadows abut).
+ */
+#include "scanplane.h"
+#include "slice/slice_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct poly_info {
+    int j0, j1;   /* scanplane range */
+    int convex;
+    double nx, nz;
+} poly_info;
+
+typedef struct obj_info {
+    int mesh, j0, j1, base;
+    poly_info *poly;
+} obj_info;
+
+void sp_maskset_free(sp_maskset *m)
+{
+    if (!m)
+        return;
+    for (int j = 0; j < m->nlines; j++)
+        free(m->lines[j].v);
+    free(m->lines);
+    memset(m, 0, sizeof *m);
+}
+
+static sp_status push_mask(sp_mask_line *l, const sp_mask *mk)
+{
+    if (l->count == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 16;
+        if (cap > (1 << 29))
+            return SP_ERR_NOMEM;
+        sp_mask *v = realloc(l->v, (size_t)cap * sizeof *v);
+        if (!v)
+            return SP_ERR_NOMEM;
+        l->v = v;
+        l->cap = cap;
+    }
+    l->v[l->count++] = *mk;
+    return SP_OK;
+}
+
+static sp_vec3 poly_normal(const sp_mesh *m, int p)
+{
+    sp_vec3 n = {0, 0, 0};
+    int c = m->poly_count[p];
+    const int *ix = m->index + m->poly_start[p];
+    for (int k = 0; k < c; k++) {
+        sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    return n;
+}
+
+/* Convex (in its own plane, normal n) when every turn has the same sign. */
+static int poly_convex(const sp_mesh *m, int p, sp_vec3 n)
+{
+    int c = m->poly_count[p];
+    if (c == 3)
+        return 1;
+    const int *ix = m->index + m->poly_start[p];
+    double scale = fabs(n.x) + fabs(n.y) + fabs(n.z);
+    for (int k = 0; k < c; k++) {
+        sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]], e = m->vert[ix[(k + 2) % c]];
+        sp_vec3 u = {b.x - a.x, b.y - a.y, b.z - a.z}, v = {e.x - b.x, e.y - b.y, e.z - b.z};
+        double t = n.x * (u.y * v.z - u.z * v.y) + n.y * (u.z * v.x - u.x * v.z) +
+                   n.z * (u.x * v.y - u.y * v.x);
+        if (t < -1e-12 * scale * (fabs(u.x) + fabs(u.y) + fabs(u.z)) *
+                    (fabs(v.x) + fabs(v.y) + fabs(v.z)))
+            return 0;
+    }
+    return 1;
+}
+
+/* The point where edge a-b crosses height y, ends taken in a fixed order. */
+static void crossing(sp_vec3 a, sp_vec3 b, double y, double *x, double *z)
+{
+    if (a.y > b.y || (a.y == b.y && (a.x > b.x || (a.x == b.x && a.z > b.z)))) {
+        sp_vec3 t = a;
+        a = b;
+        b = t;
+    }
+    double t = (y - a.y) / (b.y - a.y);
+    *x = a.x + t * (b.x - a.x);
+    *z = a.z + t * (b.z - a.z);
+}
+
+typedef struct xz {
+    double x, z, key;
+} xz;
+
+static int cmp_key(const void *pa, const void *pb)
+{
+    const xz *a = pa, *b = pb;
+    return a->key < b->key ? -1 : a->key > b->key;
+}
+
+/* Masks of polygon p of m in the scanplane at height y. */
+static sp_status polygon_masks(const sp_mesh *m, int p, const poly_info *pi,
+                               int id, int object, double y, double eps,
+                               sp_mask_line *out)
+{
+    int c = m->poly_count[p];
+    const int *ix = m->index + m->poly_start[p];
+    enum { MAXV = 64 };
+    xz stackbuf[MAXV];
+    xz *pt = c <= MAXV ? stackbuf : malloc((size_t)c * sizeof *pt);
+    if (!pt)
+        return SP_ERR_NOMEM;
+    sp_mask mk = {0, 0, 0, 0, id, object, pi->nx, pi->nz};
+    sp_status st = SP_OK;
+    int on = 0, n = 0;
+    for (int k = 0; k < c; k++)
+        on += fabs(m->vert[ix[k]].y - y) <= eps;
+    if (on == c) { /* the face lies in the scanplane */
+        for (int k = 0; k < c && !st; k++) {
+            sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
+            mk.x0 = a.x, mk.z0 = a.z, mk.x1 = b.x, mk.z1 = b.z;
+            st = push_mask(out, &mk);
+        }
+        goto done;
+    }
+    for (int k = 0; k < c; k++) {
+        sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
+        double sa = a.y - y, sb = b.y - y;
+        int za = fabs(sa) <= eps, zb = fabs(sb) <= eps;
+        if (pi->convex) {
+            if (za)
+                pt[n++] = (xz){a.x, a.z, 0};
+            else if (!zb && (sa < 0) != (sb < 0))
+                crossing(a, b, y, &pt[n].x, &pt[n].z), n++;
+        } else {
+            int ua = za || sa > 0, ub = zb || sb > 0; /* s = 0 counts as above */
+            if (ua != ub) {
+                if (za)
+                    pt[n++] = (xz){a.x, a.z, 0};
+                else if (zb)
+                    pt[n++] = (xz){b.x, b.z, 0};
+                else
+                    crossing(a, b, y, &pt[n].x, &pt[n].z), n++;
+            }
+        }
+    }
+    if (n < 2)
+        goto done;
+    /* Order along the cut line: by x, or by z when the line runs along z. */
+    double xl = pt[0].x, xh = pt[0].x, zl = pt[0].z, zh = pt[0].z;
+    for (int k = 1; k < n; k++) {
+        xl = fmin(xl, pt[k].x), xh = fmax(xh, pt[k].x);
+        zl = fmin(zl, pt[k].z), zh = fmax(zh, pt[k].z);
+    }
+    int by_x = xh - xl >= zh - zl;
+    for (int k = 0; k < n; k++)
+        pt[k].key = by_x ? pt[k].x : pt[k].z;
+    qsort(pt, (size_t)n, sizeof *pt, cmp_key);
+    if (pi->convex) {
+        mk.x0 = pt[0].x, mk.z0 = pt[0].z, mk.x1 = pt[n - 1].x, mk.z1 = pt[n - 1].z;
+        if (fabs(mk.x1 - mk.x0) + fabs(mk.z1 - mk.z0) > eps)
+            st = push_mask(out, &mk);
+    } else {
+        for (int k = 0; k + 1 < n && !st; k += 2) {
+            mk.x0 = pt[k].x, mk.z0 = pt[k].z, mk.x1 = pt[k + 1].x, mk.z1 = pt[k + 1].z;
+            if (fabs(mk.x1 - mk.x0) + fabs(mk.z1 - mk.z0) > eps)
+                st = push_mask(out, &mk);
+        }
+    }
+done:
+    if (pt != stackbuf)
+        free(pt);
+    return st;
+}
+
+static int cmp_obj(const void *pa, const void *pb)
+{
+    const obj_info *a = pa, *b = pb;
+    if (a->j0 != b->j0)
+        return a->j0 < b->j0 ? -1 : 1;
+    return a->mesh < b->mesh ? -1 : a->mesh > b->mesh;
+}
+
+/* Stage 3: per-object and per-polygon scanplane ranges, objects sorted by
+ * the scanplane where they start (top first). */
+static sp_status build_ranges(const sp_display *d, const sp_mesh *meshes,
+                              int nmeshes, double eps, obj_info *obj)
+{
+    int base = 0;
+    for (int i = 0; i < nmeshes; i++) {
+        const sp_mesh *m = &meshes[i];
+        obj[i] = (obj_info){i, 0, -1, base, NULL};
+        base += m->npolys;
+        if (m->npolys <= 0)
+            continue;
+        obj[i].poly = malloc((size_t)m->npolys * sizeof *obj[i].poly);
+        if (!obj[i].poly)
+            return SP_ERR_NOMEM;
+        double ylo = HUGE_VAL, yhi = -HUGE_VAL;
+        for (int p = 0; p < m->npolys; p++) {
+            const int *ix = m->index + m->poly_start[p];
+            double pl = HUGE_VAL, ph = -HUGE_VAL;
+            for (int k = 0; k < m->poly_count[p]; k++) {
+                pl = fmin(pl, m->vert[ix[k]].y);
+                ph = fmax(ph, m->vert[ix[k]].y);
+            }
+            poly_info *pi = &obj[i].poly[p];
+            sp_slice_plane_range(d, pl, ph, eps, &pi->j0, &pi->j1);
+            sp_vec3 n = poly_normal(m, p);
+            double h = hypot(n.x, n.z);
+            pi->nx = h > 0 ? n.x / h : 0;
+            pi->nz = h > 0 ? n.z / h : 0;
+            pi->convex = poly_convex(m, p, n);
+            ylo = fmin(ylo, pl);
+            yhi = fmax(yhi, ph);
+        }
+        sp_slice_plane_range(d, ylo, yhi, eps, &obj[i].j0, &obj[i].j1);
+    }
+    qsort(obj, (size_t)nmeshes, sizeof *obj, cmp_obj);
+    return SP_OK;
+}
+
+static sp_status masks_of_plane(const sp_display *d, const sp_mesh *meshes,
+                                const obj_info *obj, int nobj, int j,
+                                double eps, sp_mask_line *out)
+{
+    double y = sp_display_scanplane_y(d, j);
+    for (int o = 0; o < nobj; o++) {
+        if (obj[o].j0 > j)
+            break; /* sorted by start: no later object has begun yet */
+        if (obj[o].j1 < j)
+            continue; /* wholly above this scanplane: inactive */
+        const sp_mesh *m = &meshes[obj[o].mesh];
+        for (int p = 0; p < m->npolys; p++) {
+            const poly_info *pi = &obj[o].poly[p];
+            if (j < pi->j0 || j > pi->j1)
+                continue;
+            sp_status st = polygon_masks(m, p, pi, obj[o].base + p, obj[o].mesh, y, eps, out);
+            if (st)
+                return st;
+        }
+    }
+    return SP_OK;
+}
+
+sp_status sp_slice_masks(sp_context *ctx, const sp_display *d,
+                         const sp_mesh *meshes, int nmeshes,
+                         const sp_occlude_opts *o, sp_maskset *out)
+{
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < nmeshes; i++) {
+        sp_status st = sp_slice_check_mesh(ctx, &meshes[i], i);
+        if (st)
+            return st;
+    }
+    out->lines = calloc((size_t)(d->scanplanes > 0 ? d->scanplanes : 1), sizeof *out->lines);
+    obj_info *obj = calloc((size_t)(nmeshes > 0 ? nmeshes : 1), sizeof *obj);
+    if (!out->lines || !obj) {
+        free(obj);
+        sp_maskset_free(out);
+        return sp_fail(ctx, SP_ERR_NOMEM, "masks: out of memory");
+    }
+    out->nlines = d->scanplanes;
+    sp_status st = build_ranges(d, meshes, nmeshes, o->geom_eps_mm, obj);
+    int failed = st != SP_OK;
+    size_t npolys = 0;
+    for (int i = 0; i < nmeshes; i++)
+        npolys += (size_t)meshes[i].npolys;
+    if (!failed) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(sp_context_threads(ctx)) if (npolys > 2000)
+        for (int j = 0; j < d->scanplanes; j++) {
+            int bad;
+#pragma omp atomic read
+            bad = failed;
+            if (bad)
+                continue;
+            if (masks_of_plane(d, meshes, obj, nmeshes, j, o->geom_eps_mm, &out->lines[j])) {
+#pragma omp atomic write
+                failed = 1;
+            }
+        }
+    }
+    for (int i = 0; i < nmeshes; i++)
+        free(obj[i].poly);
+    free(obj);
+    if (failed) {
+        sp_maskset_free(out);
+        return sp_fail(ctx, SP_ERR_NOMEM, "masks: out of memory");
+    }
+    return SP_OK;
+}

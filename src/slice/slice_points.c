@@ -1,0 +1,319 @@
+/*
+ * slice_points.c -- stage 1 of OccFilt (seed Appendix A,
+ * OccFiltSceneDissect): polygon edges -> point sources per scanplane.
+ *
+ * An edge P-Q (ordered so that P.y <= Q.y) with rise dy and horizontal run
+ * h = |(dx, dz)| is "steep" when dy >= h (within 45 degrees of vertical):
+ * it gets one point where it crosses each scanplane y_j in [P.y, Q.y]:
+ *     t = (y_j - P.y) / dy,   point = P + t (Q - P).
+ * A shallower edge would be too sparse that way, so a DDA steps along it at
+ * the spacing a vertical edge gets, s = scanplane_spacing: n = ceil(L / s)
+ * points at t = (i + 1/2) / n, each assigned to the scanplane nearest its y
+ * (its x and z are kept as they are: the seed's choice).  Edges whose y range
+ * misses [y_bottom, y_top] give nothing.
+ *
+ * Shared edges: vertices are first identified by exact position (meshes
+ * loaded from files often repeat a vertex per face), edges keyed by their
+ * two vertex ids; an edge met in two polygons is sliced once and its points
+ * record both polygons.  Steep edges meeting at a vertex that lies on a
+ * scanplane each produce that vertex; such duplicates (within geom_eps) are
+ * merged per scanplane.
+ */
+#include "scanplane.h"
+#include "slice/slice_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct edge_rec {
+    int a, b;     /* canonical vertex ids, a < b */
+    int poly[2];  /* scene-global parent polygons, -1 if none */
+} edge_rec;
+
+static int cmp_edge(const void *pa, const void *pb)
+{
+    const edge_rec *x = pa, *y = pb;
+    if (x->a != y->a)
+        return x->a < y->a ? -1 : 1;
+    if (x->b != y->b)
+        return x->b < y->b ? -1 : 1;
+    return 0;
+}
+
+typedef struct vkey {
+    sp_vec3 p;
+    int id;
+} vkey;
+
+static int cmp_vkey(const void *pa, const void *pb)
+{
+    const vkey *x = pa, *y = pb;
+    if (x->p.x != y->p.x)
+        return x->p.x < y->p.x ? -1 : 1;
+    if (x->p.y != y->p.y)
+        return x->p.y < y->p.y ? -1 : 1;
+    if (x->p.z != y->p.z)
+        return x->p.z < y->p.z ? -1 : 1;
+    return x->id < y->id ? -1 : x->id > y->id;
+}
+
+/* canon[v] = smallest vertex id at the same exact position. */
+static sp_status canonical_vertices(const sp_mesh *m, int **canon_out)
+{
+    int n = m->nverts;
+    int *canon = malloc((size_t)(n > 0 ? n : 1) * sizeof *canon);
+    vkey *k = malloc((size_t)(n > 0 ? n : 1) * sizeof *k);
+    if (!canon || !k) {
+        free(canon);
+        free(k);
+        return SP_ERR_NOMEM;
+    }
+    for (int v = 0; v < n; v++)
+        k[v] = (vkey){m->vert[v], v};
+    qsort(k, (size_t)n, sizeof *k, cmp_vkey);
+    for (int i = 0; i < n; i++) {
+        int same = i > 0 && k[i].p.x == k[i - 1].p.x && k[i].p.y == k[i - 1].p.y &&
+                   k[i].p.z == k[i - 1].p.z;
+        canon[k[i].id] = same ? canon[k[i - 1].id] : k[i].id;
+    }
+    free(k);
+    *canon_out = canon;
+    return SP_OK;
+}
+
+/* The unique edges of mesh m with their parent polygons; culled[p] != 0
+ * marks polygons (local ids) that give no points. */
+static sp_status unique_edges(const sp_mesh *m, int poly_base,
+                              const unsigned char *culled, edge_rec **out,
+                              int *nout)
+{
+    int *canon = NULL;
+    sp_status st = canonical_vertices(m, &canon);
+    if (st)
+        return st;
+    size_t total = 0;
+    for (int p = 0; p < m->npolys; p++)
+        total += (size_t)m->poly_count[p];
+    edge_rec *e = malloc((total ? total : 1) * sizeof *e);
+    if (!e) {
+        free(canon);
+        return SP_ERR_NOMEM;
+    }
+    int n = 0;
+    for (int p = 0; p < m->npolys; p++) {
+        int c = m->poly_count[p];
+        const int *ix = m->index + m->poly_start[p];
+        for (int k = 0; k < c; k++) {
+            int a = canon[ix[k]], b = canon[ix[(k + 1) % c]];
+            if (a == b)
+                continue;
+            e[n].a = a < b ? a : b;
+            e[n].b = a < b ? b : a;
+            e[n].poly[0] = culled && culled[p] ? -2 - p : poly_base + p;
+            e[n].poly[1] = -1;
+            n++;
+        }
+    }
+    free(canon);
+    qsort(e, (size_t)n, sizeof *e, cmp_edge);
+    /* Merge runs of the same edge: keep the first two polygons. */
+    int w = 0;
+    for (int i = 0; i < n;) {
+        int j = i + 1;
+        edge_rec r = e[i];
+        for (; j < n && !cmp_edge(&e[i], &e[j]); j++)
+            if (r.poly[1] == -1)
+                r.poly[1] = e[j].poly[0];
+        e[w++] = r;
+        i = j;
+    }
+    /* Culled polygons were marked -2 - p: an edge whose polygons are all
+     * culled gives no points; a culled parent still counts as "own". */
+    int w2 = 0;
+    for (int i = 0; i < w; i++) {
+        int live = e[i].poly[0] >= 0 || e[i].poly[1] >= 0;
+        for (int s = 0; s < 2; s++)
+            if (e[i].poly[s] <= -2)
+                e[i].poly[s] = poly_base + (-2 - e[i].poly[s]);
+        if (live)
+            e[w2++] = e[i];
+    }
+    *out = e;
+    *nout = w2;
+    return SP_OK;
+}
+
+/* A splitmix64 hash: the phase of point `index` of scanplane j. */
+static double point_phase(const sp_occlude_opts *o, int j, int index)
+{
+    if (!o->random_phase)
+        return 0.0;
+    unsigned long long z = o->seed * 0x9E3779B97F4A7C15ULL + (unsigned long long)j * 0xBF58476D1CE4E5B9ULL +
+                           (unsigned long long)index * 0x94D049BB133111EBULL + 0x632BE59BD9B4E5ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0) * 2.0 * M_PI;
+}
+
+static sp_status add_point(sp_pointset *ps, int j, sp_vec3 p, const int poly[2],
+                           int object, const sp_occlude_opts *o)
+{
+    sp_emitter e = sp_emitter_make(p.x, p.z, o->amplitude, 0.0);
+    e.polygon[0] = poly[0];
+    e.polygon[1] = poly[1];
+    e.object = object;
+    return sp_pointset_add(ps, j, &e);
+}
+
+static sp_vec3 lerp3(sp_vec3 p, sp_vec3 q, double t)
+{
+    return (sp_vec3){p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.z + t * (q.z - p.z)};
+}
+
+/* One point per scanplane crossed (steep edges). */
+static sp_status slice_steep(const sp_display *d, sp_vec3 p, sp_vec3 q,
+                             const int poly[2], int object,
+                             const sp_occlude_opts *o, sp_pointset *ps)
+{
+    int j0, j1;
+    sp_slice_plane_range(d, p.y, q.y, o->geom_eps_mm, &j0, &j1);
+    double dy = q.y - p.y;
+    for (int j = j0; j <= j1; j++) {
+        double y = sp_display_scanplane_y(d, j);
+        sp_vec3 x;
+        if (fabs(y - p.y) <= o->geom_eps_mm)
+            x = p; /* exact at a vertex, so duplicates merge exactly */
+        else if (fabs(y - q.y) <= o->geom_eps_mm)
+            x = q;
+        else
+            x = lerp3(p, q, (y - p.y) / dy);
+        sp_status st = add_point(ps, j, x, poly, object, o);
+        if (st)
+            return st;
+    }
+    return SP_OK;
+}
+
+/* DDA at the vertical point spacing (shallow edges). */
+static sp_status slice_shallow(const sp_display *d, sp_vec3 p, sp_vec3 q,
+                               const int poly[2], int object,
+                               const sp_occlude_opts *o, sp_pointset *ps)
+{
+    double s = d->scanplane_spacing_mm;
+    double len = sqrt((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) +
+                      (q.z - p.z) * (q.z - p.z));
+    double nd = ceil(len / s);
+    if (nd > 1e8)
+        return SP_ERR_RANGE;
+    int n = nd < 1 ? 1 : (int)nd;
+    for (int i = 0; i < n; i++) {
+        sp_vec3 x = lerp3(p, q, (i + 0.5) / n);
+        int j = sp_slice_nearest_plane(d, x.y);
+        if (j < 0)
+            continue;
+        sp_status st = add_point(ps, j, x, poly, object, o);
+        if (st)
+            return st;
+    }
+    return SP_OK;
+}
+
+static sp_status slice_edge(const sp_display *d, const sp_mesh *m,
+                            const edge_rec *e, int object,
+                            const sp_occlude_opts *o, sp_pointset *ps)
+{
+    sp_vec3 p = m->vert[e->a], q = m->vert[e->b];
+    if (p.y > q.y) {
+        sp_vec3 t = p;
+        p = q;
+        q = t;
+    }
+    double top = sp_display_scanplane_y(d, 0), bot = sp_display_scanplane_y(d, d->scanplanes - 1);
+    if (q.y < bot - o->geom_eps_mm || p.y > top + o->geom_eps_mm)
+        return SP_OK; /* wholly above or below the scanplanes */
+    double h = hypot(q.x - p.x, q.z - p.z);
+    if (q.y - p.y >= h && q.y - p.y > 0)
+        return slice_steep(d, p, q, e->poly, object, o, ps);
+    return slice_shallow(d, p, q, e->poly, object, o, ps);
+}
+
+static int cmp_emitter_xz(const void *pa, const void *pb)
+{
+    const sp_emitter *x = pa, *y = pb;
+    if (x->x != y->x)
+        return x->x < y->x ? -1 : 1;
+    if (x->z != y->z)
+        return x->z < y->z ? -1 : 1;
+    return 0;
+}
+
+/* Sort a line by x and merge points within eps of each other (vertices on
+ * a scanplane produced by several edges). */
+static void dedupe_line(sp_line *l, double eps)
+{
+    if (l->count < 2)
+        return;
+    qsort(l->pts, (size_t)l->count, sizeof *l->pts, cmp_emitter_xz);
+    int w = 0;
+    for (int i = 0; i < l->count; i++) {
+        int dup = 0;
+        for (int k = w - 1; k >= 0 && l->pts[i].x - l->pts[k].x <= eps; k--)
+            if (fabs(l->pts[i].z - l->pts[k].z) <= eps) {
+                dup = 1;
+                break;
+            }
+        if (!dup)
+            l->pts[w++] = l->pts[i];
+    }
+    l->count = w;
+}
+
+sp_status sp_slice_points(sp_context *ctx, const sp_display *d,
+                          const sp_mesh *meshes, int nmeshes,
+                          const sp_occlude_opts *o, sp_pointset *out,
+                          sp_occlude_stats *stats)
+{
+    sp_status st = sp_pointset_init(out, d->scanplanes);
+    if (st)
+        return sp_fail(ctx, st, "slice: out of memory");
+    int base = 0, reported = 0;
+    for (int i = 0; i < nmeshes && !st; i++) {
+        const sp_mesh *m = &meshes[i];
+        if ((st = sp_slice_check_mesh(ctx, m, i))) {
+            reported = 1;
+            break;
+        }
+        unsigned char *culled = NULL;
+        if (o->backface_cull && (st = sp_slice_backfaces(d, m, &culled)))
+            break;
+        edge_rec *e = NULL;
+        int ne = 0;
+        st = unique_edges(m, base, culled, &e, &ne);
+        free(culled);
+        for (int k = 0; k < ne && !st; k++)
+            st = slice_edge(d, m, &e[k], i, o, out);
+        free(e);
+        base += m->npolys;
+    }
+    if (st) {
+        sp_pointset_free(out);
+        if (!reported)
+            sp_fail(ctx, st, "slice: %s while slicing edges",
+                    st == SP_ERR_RANGE ? "an edge is too long for the scanplane spacing"
+                                       : sp_strerror(st));
+        return st;
+    }
+    size_t n = 0;
+    for (int j = 0; j < out->nlines; j++) {
+        sp_line *l = &out->lines[j];
+        dedupe_line(l, o->geom_eps_mm);
+        for (int k = 0; k < l->count; k++)
+            l->pts[k].phase = point_phase(o, j, k);
+        n += (size_t)l->count;
+    }
+    if (stats)
+        stats->points_edges = n;
+    return SP_OK;
+}

@@ -1,0 +1,527 @@
+/*
+ * view.c -- numerical reconstruction of one HPO fringe frame as seen by an
+ * eye: pupil of diameter D centred at (X_e, Z_e), lens imaging z = z_f.
+ *
+ * Per scanplane (lines are independent; the vertical is not holographic):
+ *
+ * 1. Illumination.  U0(x_i) = t_i R(x_i), R = A_R exp(+i k x sin theta).
+ *    t = O R* + O* R (bipolar) gives A_R^2 O (virtual image) + O* R^2
+ *    (twin); the full fringe adds (A_R^2 + |O|^2) R (zero order).  Nothing
+ *    is removed unless virtual_only.
+ *
+ * 2. Exact angular spectrum to the pupil plane z = Z_e (2-D propagation in
+ *    the scanplane; no paraxial step):
+ *        U(p) = sum_m (1/M) A_m exp(i 2 pi (f_m p + sqrt(1/lambda^2 - f_m^2) Z_e)),
+ *        A_m  = A_R sum_i t_i exp(-i 2 pi (m df) x_i),  f_m = sin(theta)/lambda + m df,
+ *    with df = 1 / (M pitch), M >= 2 N (the line zero-padded to at least
+ *    twice its length, more when pupil and margins are wide).  This is the
+ *    sampled Rayleigh-Sommerfeld integral
+ *    sum_i U0_i (i k Z / 2 rho) H1(k rho) pitch written in plane waves
+ *    (Goodman, "Introduction to Fourier Optics", 3.10), evanescent waves
+ *    (|f| >= 1/lambda) dropped.  Only the band of directions that can
+ *    geometrically reach the pupil from the hologram, widened by 8 Fresnel
+ *    zones sqrt(lambda Z_e) of landing position, is kept: other plane waves
+ *    land outside the pupil, and with the padding the periodic copies of
+ *    the line (period M pitch) send their band light at least about one line
+ *    length away from the pupil.  The t spectrum is periodic (ideal samples):
+ *    bins are taken modulo M, so aliased orders reach the eye when the geometry
+ *    sends them there.
+ *    The band is shifted to baseband and inverse-FFT'd (size Q) onto the
+ *    pupil grid p_q = p_0 + q dp, dp = M pitch / Q.
+ *
+ * 3. The eye.  A thin lens focused on z_f maps the diverging wave of a point
+ *    x_f of that plane to a retinal point, so the retinal amplitude is the
+ *    projection of the pupil field on that wave:
+ *        a(x_f) = sum_q dp U(p_q) exp(-i k |p_q - x_f|),
+ *        |p - x_f| = sqrt((p - x_f)^2 + (Z_e - z_f)^2) exact,
+ *    I = |a|^2 (a per-column constant phase is dropped).  The pupil is a
+ *    uniform slit; the slowly varying 1/sqrt(r) and obliquity factors across
+ *    it are left out (relative intensities).  The kernel K[c][q] is built
+ *    once per view; all pupil fields are computed first (parallel over
+ *    lines), then the image (parallel over columns, each kernel row reused
+ *    by every line while it is in cache).
+ *
+ * Sampling.  The integrand U(p) exp(-i k r) holds frequencies
+ * (s_field - s_kernel)/lambda, s = direction sines of the band and of the
+ * focus-plane span seen from the pupil; a Riemann sum of a band-limited
+ * integrand is exact (up to the pupil edge) when dp < 1 / F_max; we take
+ * dp <= 1 / (2 F_max) and at least 32 samples across the pupil.
+ */
+#include "view/view_internal.h"
+
+/* complex.h before fftw3.h makes fftw_complex the C99 double complex. */
+#include <complex.h>
+#include <fftw3.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+void sp_view_opts_default(sp_view_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->eye_x_mm = 0.0;
+    o->eye_z_mm = 0.0;   /* display viewer distance */
+    o->focus_mm = 0.0;   /* the hologram plane      */
+    o->pupil_mm = 3.0;   /* a daylight human pupil  */
+}
+
+void sp_view_image_free(sp_view_image *im)
+{
+    if (!im)
+        return;
+    free(im->data);
+    memset(im, 0, sizeof *im);
+}
+
+/* Direction sine of a ray that advances dx while advancing dz. */
+static double dir_sine(double dx, double dz) { return dx / hypot(dx, dz); }
+
+static int next_pow2(double v)
+{
+    int n = 1;
+    while (n < v && n < (1 << 28))
+        n <<= 1;
+    return n;
+}
+
+static sp_status check_opts(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
+                            double ze)
+{
+    if (!isfinite(o->eye_x_mm) || !isfinite(o->focus_mm) || !isfinite(ze) || ze <= 0)
+        return sp_fail(ctx, SP_ERR_INVALID, "view: eye position must be finite with z > 0");
+    if (!(o->pupil_mm > 0) || !(o->pupil_mm <= 100.0))
+        return sp_fail(ctx, SP_ERR_INVALID, "view: pupil %g mm must be in (0, 100]",
+                       o->pupil_mm);
+    if (!(o->focus_mm < ze - o->pupil_mm))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "view: focus z %g mm must lie in front of the eye (z < %g mm)",
+                       o->focus_mm, ze - o->pupil_mm);
+    if (o->columns < 0 || o->columns > SPV_MAX_COLUMNS)
+        return sp_fail(ctx, SP_ERR_INVALID, "view: columns %d outside [0, %d]", o->columns,
+                       SPV_MAX_COLUMNS);
+    if (!isfinite(o->x_min_mm) || !isfinite(o->x_max_mm) || o->x_min_mm > o->x_max_mm)
+        return sp_fail(ctx, SP_ERR_INVALID, "view: span x_min %g > x_max %g", o->x_min_mm,
+                       o->x_max_mm);
+    return SP_OK;
+}
+
+/* Focus-plane span and column count (auto values documented in view.h). */
+static void choose_columns(const sp_display *d, const sp_view_opts *o, spv_geom *g)
+{
+    double hlo, hhi;
+    sp_display_extent(d, &hlo, &hhi);
+    double mag = g->lprime / g->ze; /* projection from the pupil centre */
+    double res = g->lambda * g->lprime / g->pupil;
+    if (o->x_max_mm > o->x_min_mm) {
+        g->xf_lo = o->x_min_mm;
+        g->xf_hi = o->x_max_mm;
+    } else {
+        double blur = 0.5 * g->pupil * fabs(g->zf) / g->ze + 2.0 * res;
+        g->xf_lo = g->xe + (hlo - g->xe) * mag - blur;
+        g->xf_hi = g->xe + (hhi - g->xe) * mag + blur;
+    }
+    if (o->columns > 0) {
+        g->cols = o->columns;
+    } else {
+        double c = ceil(3.0 * (g->xf_hi - g->xf_lo) / res);
+        g->cols = c < 16 ? 16 : c > SPV_AUTO_COLUMNS ? SPV_AUTO_COLUMNS : (int)c;
+    }
+}
+
+/* Plane-wave band reaching the pupil, and the pupil sampling. */
+static sp_status choose_band(sp_context *ctx, const sp_display *d, spv_geom *g)
+{
+    double hlo, hhi;
+    sp_display_extent(d, &hlo, &hhi);
+    double r = 0.5 * g->pupil, fres = 8.0 * sqrt(g->lambda * g->ze);
+    g->s_lo = dir_sine(g->xe - r - fres - hhi, g->ze);
+    g->s_hi = dir_sine(g->xe + r + fres - hlo, g->ze);
+    /* padding: the period M pitch must exceed twice the line plus pupil
+     * plus margins (at least 2 N), so that periodic copies stay clear */
+    double need = 2.0 * (hhi - hlo + g->pupil + 2.0 * fres) / g->pitch;
+    g->M = need > 2.0 * g->N ? 2 * (int)ceil(0.5 * need) : 2 * g->N;
+    g->df = 1.0 / (g->M * g->pitch);
+    g->m_lo = (long)ceil((g->s_lo - g->sin_theta) / g->lambda / g->df);
+    long m_hi = (long)floor((g->s_hi - g->sin_theta) / g->lambda / g->df);
+    g->nb = m_hi >= g->m_lo ? (int)(m_hi - g->m_lo + 1) : 0;
+    g->m_c = g->m_lo + g->nb / 2;
+    g->f_c = g->sin_theta / g->lambda + g->m_c * g->df;
+    double sk_lo = dir_sine(g->xe - r - g->xf_hi, g->lprime);
+    double sk_hi = dir_sine(g->xe + r - g->xf_lo, g->lprime);
+    double f_max = fmax(fabs(g->s_hi - sk_lo), fabs(g->s_lo - sk_hi)) / g->lambda;
+    double dp = 0.5 / f_max;
+    if (dp > g->pupil / 32.0)
+        dp = g->pupil / 32.0;
+    double period = g->M * g->pitch;
+    int q = next_pow2(fmax(period / dp, (double)g->nb));
+    if (q >= (1 << 28))
+        return sp_fail(ctx, SP_ERR_RANGE, "view: pupil sampling too fine (%g mm)", dp);
+    g->Q = q;
+    g->dp = period / q;
+    g->P = (int)floor(g->pupil / g->dp) + 1;
+    if (2 * g->P > g->Q)
+        return sp_fail(ctx, SP_ERR_RANGE, "view: pupil %g mm too wide for the line",
+                       g->pupil);
+    g->p0 = g->xe - 0.5 * (g->P - 1) * g->dp;
+    if ((double)g->cols * g->P > SPV_MAX_KERNEL)
+        return sp_fail(ctx, SP_ERR_RANGE,
+                       "view: %d columns x %d pupil samples is too large a kernel; "
+                       "ask for fewer columns or a smaller pupil", g->cols, g->P);
+    return SP_OK;
+}
+
+sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
+                        spv_geom *g)
+{
+    memset(g, 0, sizeof *g);
+    if (sp_display_validate(ctx, d))
+        return SP_ERR_INVALID;
+    g->ze = o->eye_z_mm > 0 ? o->eye_z_mm : d->viewer_distance_mm;
+    sp_status s = check_opts(ctx, d, o, g->ze);
+    if (s)
+        return s;
+    g->N = d->samples;
+    g->rows = d->scanplanes;
+    g->pitch = d->pitch_mm;
+    g->lambda = sp_display_lambda_mm(d);
+    g->k = sp_display_k(d);
+    g->sin_theta = sin(d->reference_angle_deg * M_PI / 180.0);
+    g->a_ref = d->reference_amplitude;
+    g->xe = o->eye_x_mm;
+    g->zf = o->focus_mm;
+    g->pupil = o->pupil_mm;
+    g->lprime = g->ze - g->zf;
+    g->virtual_only = o->virtual_only != 0;
+    g->x_first = sp_display_sample_x(d, 0);
+    choose_columns(d, o, g);
+    return choose_band(ctx, d, g);
+}
+
+/* ------------------------------------------------------------------ */
+/* Plan: line-independent tables and FFT plans                          */
+/* ------------------------------------------------------------------ */
+
+/* Bin m of the zero-padded t spectrum (periodic in m with period M). */
+static double complex t_bin(const fftw_complex *T, long M, long m)
+{
+    long i = m % M;
+    if (i < 0)
+        i += M;
+    return i <= M / 2 ? T[i] : conj(T[M - i]);
+}
+
+/* 1 when band bin m survives the virtual-only filter: t frequency in
+ * (f_guard, 1/(2 pitch)) of the principal band.  f_guard = SPV_GUARD_CYCLES
+ * / (N pitch): the zero order is a plane wave cut by the line's aperture, a
+ * sinc of width 1 / (N pitch) around f = 0 whose tails reach f > 0; the guard
+ * removes all but about 1 / (pi^2 SPV_GUARD_CYCLES) of its energy. */
+static int keep_bin(const spv_geom *g, long m)
+{
+    if (!g->virtual_only)
+        return 1;
+    long i = m % g->M;
+    if (i < 0)
+        i += g->M;
+    long guard = (long)ceil(SPV_GUARD_CYCLES * (double)g->M / g->N);
+    return i > guard && i < g->M / 2;
+}
+
+/* S_m: 1/M, the shift to sample 0, exact kz propagation (minus the
+ * constant k Z_e), the pupil-start phase of the baseband FFT. */
+static void fill_band_factors(const spv_geom *g, double complex *S)
+{
+    double inv_l2 = 1.0 / (g->lambda * g->lambda);
+    for (int j = 0; j < g->nb; j++) {
+        long m = g->m_lo + j;
+        double f = g->sin_theta / g->lambda + m * g->df;
+        if (f * f >= inv_l2 || !keep_bin(g, m)) {
+            S[j] = 0;
+            continue;
+        }
+        double kz_phase = 2.0 * M_PI * g->ze * (sqrt(inv_l2 - f * f) - 1.0 / g->lambda);
+        double ph = -2.0 * M_PI * (m * g->df) * g->x_first + kz_phase +
+                    2.0 * M_PI * ((m - g->m_c) * g->df) * g->p0;
+        S[j] = (g->a_ref / g->M) * cexp(I * ph);
+    }
+}
+
+/* K[c][q] = dp exp(i (2 pi f_c (p_q - X_e) - k (r_cq - r_c0))): the band
+ * carrier and the eye's spherical wave; constant phases per column dropped. */
+static void fill_kernel(const spv_geom *g, double *kr, double *ki, int nthreads)
+{
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+    for (int c = 0; c < g->cols; c++) {
+        double xc = spv_column_x(g, c), u0 = g->xe - xc;
+        double r0 = hypot(u0, g->lprime);
+        for (int q = 0; q < g->P; q++) {
+            double p = g->p0 + q * g->dp, u = p - xc;
+            double dr = (u - u0) * (u + u0) / (hypot(u, g->lprime) + r0);
+            double ph = 2.0 * M_PI * g->f_c * (p - g->xe) - g->k * dr;
+            kr[(size_t)c * g->P + q] = g->dp * cos(ph);
+            ki[(size_t)c * g->P + q] = g->dp * sin(ph);
+        }
+    }
+}
+
+double spv_column_x(const spv_geom *g, int c)
+{
+    return g->xf_lo + (c + 0.5) * (g->xf_hi - g->xf_lo) / g->cols;
+}
+
+typedef struct spv_work {
+    double *tin;       /* M reals                 */
+    fftw_complex *T;   /* M/2 + 1                 */
+    fftw_complex *G;   /* Q, in place             */
+} spv_work;
+
+struct spv_plan {
+    spv_geom g;
+    double complex *S; /* nb                      */
+    double *kr, *ki;   /* cols x P, or NULL       */
+    fftw_plan r2c, c2c;
+    int nwork;
+    spv_work *work;
+};
+
+static void work_free(spv_work *w)
+{
+    fftw_free(w->tin);
+    fftw_free(w->T);
+    fftw_free(w->G);
+}
+
+void spv_plan_destroy(spv_plan *p)
+{
+    if (!p)
+        return;
+    if (p->r2c)
+        fftw_destroy_plan(p->r2c);
+    if (p->c2c)
+        fftw_destroy_plan(p->c2c);
+    for (int i = 0; i < p->nwork; i++)
+        work_free(&p->work[i]);
+    free(p->work);
+    free(p->S);
+    free(p->kr);
+    free(p->ki);
+    free(p);
+}
+
+static int work_alloc(spv_work *w, const spv_geom *g)
+{
+    w->tin = fftw_malloc(sizeof(double) * (size_t)g->M);
+    w->T = fftw_malloc(sizeof(fftw_complex) * (size_t)(g->M / 2 + 1));
+    w->G = fftw_malloc(sizeof(fftw_complex) * (size_t)g->Q);
+    return w->tin && w->T && w->G;
+}
+
+sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int with_kernel,
+                          spv_plan **out)
+{
+    *out = NULL;
+    spv_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory");
+    p->g = *g;
+    p->work = calloc((size_t)nwork, sizeof *p->work);
+    p->S = malloc(sizeof *p->S * (size_t)(g->nb > 0 ? g->nb : 1));
+    size_t nk = with_kernel ? (size_t)g->cols * g->P : 1;
+    p->kr = malloc(sizeof(double) * nk);
+    p->ki = malloc(sizeof(double) * nk);
+    int ok = p->work && p->S && p->kr && p->ki;
+    for (int i = 0; ok && i < nwork; i++, p->nwork++)
+        ok = work_alloc(&p->work[i], g);
+    if (ok) {
+        /* FFTW's planner is not thread-safe: plans are made here, on the
+         * calling thread, and executed with the new-array interface. */
+        p->r2c = fftw_plan_dft_r2c_1d(g->M, p->work[0].tin, p->work[0].T, FFTW_ESTIMATE);
+        p->c2c = fftw_plan_dft_1d(g->Q, p->work[0].G, p->work[0].G, FFTW_BACKWARD,
+                                  FFTW_ESTIMATE);
+        ok = p->r2c && p->c2c;
+    }
+    if (!ok) {
+        spv_plan_destroy(p);
+        return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory (%d x %d kernel)",
+                       g->cols, g->P);
+    }
+    fill_band_factors(g, p->S);
+    if (with_kernel)
+        fill_kernel(g, p->kr, p->ki, nwork);
+    *out = p;
+    return SP_OK;
+}
+
+const spv_geom *spv_plan_geom(const spv_plan *p) { return &p->g; }
+
+/* The pupil field of one line into w->G[0..P-1], without the band carrier
+ * exp(i 2 pi f_c p) and the constant exp(i k Z_e). */
+static void line_pupil(const spv_plan *p, spv_work *w, const float *line)
+{
+    const spv_geom *g = &p->g;
+    for (int i = 0; i < g->N; i++)
+        w->tin[i] = line[i];
+    memset(w->tin + g->N, 0, sizeof(double) * (size_t)(g->M - g->N));
+    fftw_execute_dft_r2c(p->r2c, w->tin, w->T);
+    memset(w->G, 0, sizeof(fftw_complex) * (size_t)g->Q);
+    for (int j = 0; j < g->nb; j++) {
+        long m = g->m_lo + j;
+        double complex v = t_bin(w->T, g->M, m) * p->S[j];
+        long slot = (m - g->m_c) % g->Q;
+        if (slot < 0)
+            slot += g->Q;
+        w->G[slot] = v;
+    }
+    fftw_execute_dft(p->c2c, w->G, w->G);
+}
+
+/* Phase 1, parallel over lines: the pupil field of every line into
+ * ur/ui[j * P + q] (real and imaginary parts apart, for the simd loop). */
+static void all_pupils(sp_context *ctx, spv_plan *p, const float *frame, double *ur,
+                       double *ui)
+{
+    const spv_geom *g = &p->g;
+    int done = 0;
+#pragma omp parallel num_threads(p->nwork) shared(done)
+    {
+        spv_work *w = &p->work[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 1)
+        for (int j = 0; j < g->rows; j++) {
+            line_pupil(p, w, frame + (size_t)j * g->N);
+            for (int q = 0; q < g->P; q++) {
+                ur[(size_t)j * g->P + q] = creal(w->G[q]);
+                ui[(size_t)j * g->P + q] = cimag(w->G[q]);
+            }
+            int n;
+#pragma omp atomic capture
+            n = ++done;
+            if (omp_get_thread_num() == 0)
+                sp_progress(ctx, "view", 0.5 * n / g->rows);
+        }
+    }
+}
+
+/* Phase 2, parallel over columns: I[j][c] = |sum_q K[c][q] U_j(q)|^2.  The
+ * column's kernel row stays in cache while every line uses it (the kernel
+ * is read from memory once per view, not once per line). */
+static void all_columns(sp_context *ctx, const spv_plan *p, const double *ur,
+                        const double *ui, float *img)
+{
+    const spv_geom *g = &p->g;
+    const int P = g->P;
+#pragma omp parallel for num_threads(p->nwork) schedule(dynamic, 8)
+    for (int c = 0; c < g->cols; c++) {
+        const double *kr = p->kr + (size_t)c * P, *ki = p->ki + (size_t)c * P;
+        for (int j = 0; j < g->rows; j++) {
+            const double *vr = ur + (size_t)j * P, *vi = ui + (size_t)j * P;
+            double sr = 0, si = 0;
+            /* simd: the sums may be reordered (a vectorised reduction) */
+#pragma omp simd reduction(+ : sr, si)
+            for (int q = 0; q < P; q++) {
+                sr += kr[q] * vr[q] - ki[q] * vi[q];
+                si += kr[q] * vi[q] + ki[q] * vr[q];
+            }
+            img[(size_t)j * g->cols + c] = (float)(sr * sr + si * si);
+        }
+        if (omp_get_thread_num() == 0 && c % 64 == 0)
+            sp_progress(ctx, "view", 0.5 + 0.5 * c / g->cols);
+    }
+}
+
+static sp_status render_lines(sp_context *ctx, spv_plan *p, const float *frame, float *img)
+{
+    const spv_geom *g = &p->g;
+    size_t n = (size_t)g->rows * g->P;
+    double *ur = malloc(sizeof(double) * n), *ui = malloc(sizeof(double) * n);
+    if (!ur || !ui) {
+        free(ur);
+        free(ui);
+        return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory (%d x %d pupil fields)",
+                       g->rows, g->P);
+    }
+    all_pupils(ctx, p, frame, ur, ui);
+    all_columns(ctx, p, ur, ui, img);
+    free(ur);
+    free(ui);
+    sp_progress(ctx, "view", 1.0);
+    return SP_OK;
+}
+
+static void fill_image_record(const spv_geom *g, sp_view_image *out)
+{
+    out->rows = g->rows;
+    out->cols = g->cols;
+    out->x_min_mm = g->xf_lo;
+    out->x_max_mm = g->xf_hi;
+    out->focus_mm = g->zf;
+    out->eye_x_mm = g->xe;
+    out->eye_z_mm = g->ze;
+    out->pupil_mm = g->pupil;
+    out->virtual_only = g->virtual_only;
+    out->pupil_samples = g->P;
+    out->pupil_step_mm = g->dp;
+    out->band_lo = g->s_lo;
+    out->band_hi = g->s_hi;
+}
+
+sp_status sp_view_render(sp_context *ctx, const sp_display *d, const float *frame,
+                         const sp_view_opts *o, sp_view_image *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!frame)
+        return sp_fail(ctx, SP_ERR_INVALID, "view: no fringe frame");
+    spv_geom g;
+    sp_status s = spv_geom_init(ctx, d, o, &g);
+    if (s)
+        return s;
+    out->data = malloc(sizeof(float) * (size_t)g.rows * g.cols);
+    if (!out->data)
+        return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory");
+    int nt = sp_context_threads(ctx);
+    if (nt > g.rows)
+        nt = g.rows;
+    spv_plan *p;
+    s = spv_plan_create(ctx, &g, nt < 1 ? 1 : nt, 1, &p);
+    if (s)
+        return s;
+    s = render_lines(ctx, p, frame, out->data);
+    spv_plan_destroy(p);
+    fill_image_record(&g, out);
+    return s;
+}
+
+sp_status sp_view_pupil_field(sp_context *ctx, const sp_display *d, const float *line,
+                              const sp_view_opts *o, double *p0, double *dp, int *n,
+                              double **field)
+{
+    *field = NULL;
+    *n = 0;
+    spv_geom g;
+    sp_status s = spv_geom_init(ctx, d, o, &g);
+    if (s)
+        return s;
+    spv_plan *p;
+    s = spv_plan_create(ctx, &g, 1, 0, &p);
+    if (s)
+        return s;
+    double *f = malloc(sizeof(double) * 2 * (size_t)g.P);
+    if (!f) {
+        spv_plan_destroy(p);
+        return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory");
+    }
+    line_pupil(p, &p->work[0], line);
+    for (int q = 0; q < g.P; q++) {
+        double pq = g.p0 + q * g.dp;
+        /* restore the carrier and the constant phase k Z_e */
+        double complex v = p->work[0].G[q] *
+                           cexp(I * (2.0 * M_PI * g.f_c * pq + g.k * g.ze));
+        f[2 * q] = creal(v);
+        f[2 * q + 1] = cimag(v);
+    }
+    spv_plan_destroy(p);
+    *p0 = g.p0;
+    *dp = g.dp;
+    *n = g.P;
+    *field = f;
+    return SP_OK;
+}

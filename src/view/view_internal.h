@@ -1,0 +1,45 @@
+/*
+ * view_internal.h -- geometry and plan shared by the files of src/view
+ * (not public).  See view.c for the method and its sampling.
+ */
+#ifndef SP_VIEW_INTERNAL_H
+#define SP_VIEW_INTERNAL_H
+
+#include "scanplane.h"
+
+#define SPV_MAX_COLUMNS 65536 /* explicit --columns limit                */
+#define SPV_AUTO_COLUMNS 8192 /* cap of the automatic column count       */
+#define SPV_MAX_KERNEL 1.5e8  /* columns x pupil samples (16 bytes each)   */
+#define SPV_GUARD_CYCLES 16.0 /* virtual-only guard band: cycles per line */
+
+/* Everything a view needs that does not depend on the line. */
+typedef struct spv_geom {
+    int N, rows;          /* samples per line, lines                         */
+    double pitch, lambda, k, sin_theta, a_ref, x_first; /* mm, rad/mm       */
+    double xe, ze, zf, pupil, lprime; /* eye, focus; lprime = ze - zf (mm)  */
+    int virtual_only;
+    double xf_lo, xf_hi;  /* focus-plane span of the columns (mm)            */
+    int cols;
+    double s_lo, s_hi;    /* band of direction sines propagated              */
+    int M;                /* padded FFT length (>= 2 N, even)                 */
+    double df;            /* spectral bin (cycles/mm)                        */
+    long m_lo, m_c;       /* first and centre band bin (t frequency m df)    */
+    int nb;               /* band bins                                       */
+    double f_c;           /* carrier of the centre bin (U frequency)         */
+    int Q;                /* pupil FFT length                                */
+    double dp, p0;        /* pupil step and first pupil sample (mm)          */
+    int P;                /* pupil samples                                   */
+} spv_geom;
+
+sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
+                        spv_geom *g);
+double spv_column_x(const spv_geom *g, int c);
+
+typedef struct spv_plan spv_plan;
+/* nwork per-thread work buffers; with_kernel: the cols x P eye kernel. */
+sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int with_kernel,
+                          spv_plan **out);
+void spv_plan_destroy(spv_plan *p);
+const spv_geom *spv_plan_geom(const spv_plan *p);
+
+#endif
