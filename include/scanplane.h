@@ -159,7 +159,8 @@ sp_status sp_display_validate(sp_context *ctx, const sp_display *d);
 sp_status sp_display_load(sp_context *ctx, sp_display *d, const char *path);
 
 /* Write the display as a JSON object (the configuration keys) to f, with
- * `indent` spaces before each key.  Readable back by sp_display_load when
+ * `indent` spaces before each key and indent - 2 before the closing brace
+ * (an object nested one level in a 2-space-indented document).  Readable back by sp_display_load when
  * wrapped as {"display": ...}. */
 void sp_display_write_json(const sp_display *d, FILE *f, int indent);
 

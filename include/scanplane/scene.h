@@ -167,6 +167,9 @@ double sp_xform_det3(const sp_xform *t);
 
 /* Polygon and vertex normals from the geometry (Newell; area-weighted). */
 void sp_mesh_compute_normals(sp_mesh *m);
+/* Newell vector of polygon p: the plane normal times twice the area
+ * (outward for counter-clockwise vertices seen from outside), mm^2. */
+sp_vec3 sp_mesh_newell(const sp_mesh *m, int p);
 /* Polygon area (half the length of the Newell vector), mm^2. */
 double sp_mesh_polygon_area(const sp_mesh *m, int p);
 /* Deep copy; *out allocated by the call. */

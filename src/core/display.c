@@ -11,6 +11,7 @@
 #include "core/yaml.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <stddef.h>
 
@@ -299,23 +300,39 @@ sp_status sp_display_load(sp_context *ctx, sp_display *d, const char *path)
     return s;
 }
 
+/* Shortest of %.15g / %.17g that reads back to exactly v. */
+static void put_number(FILE *f, double v)
+{
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.15g", v);
+    if (strtod(buf, NULL) != v)
+        snprintf(buf, sizeof buf, "%.17g", v);
+    fputs(buf, f);
+}
+
 void sp_display_write_json(const sp_display *d, FILE *f, int indent)
 {
     const char *pad = "                ";
     int n = indent < 16 ? indent : 16;
+    const struct { const char *k; double v; } nums[] = {
+        {"pitch_mm", d->pitch_mm},
+        {"wavelength_nm", d->wavelength_nm},
+        {"reference_angle_deg", d->reference_angle_deg},
+        {"scanplane_spacing_mm", d->scanplane_spacing_mm},
+        {"viewer_distance_mm", d->viewer_distance_mm},
+        {"reference_amplitude", d->reference_amplitude}};
     fprintf(f, "{\n");
     fprintf(f, "%.*s\"scanplanes\": %d,\n", n, pad, d->scanplanes);
     fprintf(f, "%.*s\"samples\": %d,\n", n, pad, d->samples);
-    fprintf(f, "%.*s\"pitch_mm\": %.17g,\n", n, pad, d->pitch_mm);
-    fprintf(f, "%.*s\"wavelength_nm\": %.17g,\n", n, pad, d->wavelength_nm);
-    fprintf(f, "%.*s\"reference_angle_deg\": %.17g,\n", n, pad, d->reference_angle_deg);
-    fprintf(f, "%.*s\"scanplane_spacing_mm\": %.17g,\n", n, pad, d->scanplane_spacing_mm);
-    fprintf(f, "%.*s\"viewer_distance_mm\": %.17g,\n", n, pad, d->viewer_distance_mm);
+    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
+        fprintf(f, "%.*s\"%s\": ", n, pad, nums[i].k);
+        put_number(f, nums[i].v);
+        fputs(",\n", f);
+    }
     fprintf(f, "%.*s\"falloff\": \"%s\",\n", n, pad, FALLOFFS[d->falloff]);
     fprintf(f, "%.*s\"intensity\": \"%s\",\n", n, pad, INTENSITIES[d->intensity]);
-    fprintf(f, "%.*s\"reference_amplitude\": %.17g,\n", n, pad, d->reference_amplitude);
     fprintf(f, "%.*s\"nyquist\": \"%s\"\n", n, pad, NYQUISTS[d->nyquist]);
-    fprintf(f, "%.*s}", n > 4 ? n - 4 : 0, pad);
+    fprintf(f, "%.*s}", n > 2 ? n - 2 : 0, pad);
 }
 
 double sp_display_lambda_mm(const sp_display *d) { return d->wavelength_nm * 1e-6; }

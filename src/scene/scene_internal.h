@@ -23,10 +23,6 @@ sp_status sp_mb_polygon(sp_context *ctx, sp_mesh_builder *b, const int *idx,
 /* Move the mesh out (normals allocated and computed); b is emptied. */
 sp_status sp_mb_finish(sp_context *ctx, sp_mesh_builder *b, sp_mesh *out);
 
-/* Newell vector of polygon p: its direction is the normal, its length
- * twice the area. */
-sp_vec3 sp_mesh_newell(const sp_mesh *m, int p);
-
 /* sp_mesh_from_arrays that also says which face was bad (-1: none or a
  * vertex problem). */
 sp_status sp_mesh_from_arrays_at(sp_context *ctx, const double *xyz, int nverts,

@@ -71,21 +71,6 @@ sp_status sp_slice_check_mesh(sp_context *ctx, const sp_mesh *m, int mesh_index)
     return SP_OK;
 }
 
-/* Newell's normal of polygon p (not normalised: only its sign matters). */
-static sp_vec3 newell(const sp_mesh *m, int p)
-{
-    sp_vec3 n = {0, 0, 0};
-    int c = m->poly_count[p];
-    const int *ix = m->index + m->poly_start[p];
-    for (int k = 0; k < c; k++) {
-        sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
-        n.x += (a.y - b.y) * (a.z + b.z);
-        n.y += (a.z - b.z) * (a.x + b.x);
-        n.z += (a.x - b.x) * (a.y + b.y);
-    }
-    return n;
-}
-
 sp_status sp_slice_backfaces(const sp_display *d, const sp_mesh *m,
                              unsigned char **culled)
 {
@@ -95,7 +80,7 @@ sp_status sp_slice_backfaces(const sp_display *d, const sp_mesh *m,
     double h[2];
     sp_display_extent(d, &h[0], &h[1]);
     for (int p = 0; p < m->npolys; p++) {
-        sp_vec3 n = newell(m, p);
+        sp_vec3 n = sp_mesh_newell(m, p); /* only its sign matters */
         double len = sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
         if (!(len > 0))
             continue; /* degenerate: keep */

@@ -64,20 +64,6 @@ static sp_status push_mask(sp_mask_line *l, const sp_mask *mk)
     return SP_OK;
 }
 
-static sp_vec3 poly_normal(const sp_mesh *m, int p)
-{
-    sp_vec3 n = {0, 0, 0};
-    int c = m->poly_count[p];
-    const int *ix = m->index + m->poly_start[p];
-    for (int k = 0; k < c; k++) {
-        sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
-        n.x += (a.y - b.y) * (a.z + b.z);
-        n.y += (a.z - b.z) * (a.x + b.x);
-        n.z += (a.x - b.x) * (a.y + b.y);
-    }
-    return n;
-}
-
 /* Convex (in its own plane, normal n) when every turn has the same sign. */
 static int poly_convex(const sp_mesh *m, int p, sp_vec3 n)
 {
@@ -229,7 +215,7 @@ static sp_status build_ranges(const sp_display *d, const sp_mesh *meshes,
             }
             poly_info *pi = &obj[i].poly[p];
             sp_slice_plane_range(d, pl, ph, eps, &pi->j0, &pi->j1);
-            sp_vec3 n = poly_normal(m, p);
+            sp_vec3 n = sp_mesh_newell(m, p);
             double h = hypot(n.x, n.z);
             pi->nx = h > 0 ? n.x / h : 0;
             pi->nz = h > 0 ? n.z / h : 0;

@@ -117,6 +117,32 @@ TEST(nyquist_bounds_match_numerical_derivative)
     CHECK(isinf(hi) && hi > 0 && isfinite(lo));
 }
 
+TEST(json_round_trip_is_exact)
+{
+    sp_display d, e;
+    memset(&d, 0, sizeof d); /* padding too: the structs are compared whole */
+    memset(&e, 0, sizeof e);
+    sp_display_default(&d);
+    d.pitch_mm = 150.0 / 262144.0; /* not a short decimal */
+    d.reference_angle_deg = -9.0971;
+    d.scanplane_spacing_mm = 25.6 / 192.0;
+    d.falloff = SP_FALLOFF_INVERSE_SQRT_R;
+    d.intensity = SP_INTENSITY_FULL;
+    d.nyquist = SP_NYQUIST_SINGLE_SIDEBAND;
+    d.reference_amplitude = 0.3;
+    FILE *f = fopen("disp_rt.json", "wb");
+    CHECK(f != NULL);
+    if (!f)
+        return;
+    fputs("{\"display\": ", f);
+    sp_display_write_json(&d, f, 4);
+    fputs("}\n", f);
+    fclose(f);
+    sp_display_default(&e);
+    CHECK(sp_display_load(&ctx, &e, "disp_rt.json") == SP_OK);
+    CHECK(memcmp(&d, &e, sizeof d) == 0);
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -124,5 +150,6 @@ int main(void)
     RUN(set_keys_and_errors);
     RUN(yaml_file_and_errors);
     RUN(nyquist_bounds_match_numerical_derivative);
+    RUN(json_round_trip_is_exact);
     return sp_test_summary();
 }
