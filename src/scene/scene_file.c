@@ -71,7 +71,7 @@ static sp_status check_keys(const pctx *pc, struct fy_node *map, const char *wha
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
 {
-    return fy_node_mapping_lookup_by_string(map, key, -1);
+    return map ? fy_node_mapping_lookup_by_string(map, key, -1) : NULL;
 }
 
 /* Optional number: keeps *out when the key is absent. */
@@ -256,7 +256,9 @@ static sp_status read_shape_params(const pctx *pc, struct fy_node *map,
     if (!s) s = opt_double(pc, map, "radius", &sp->radius);
     if (!s) s = opt_double(pc, map, "height", &sp->height);
     if (!s) s = opt_double(pc, map, "major", &sp->major);
+    if (!s) s = opt_double(pc, map, "major_radius", &sp->major);
     if (!s) s = opt_double(pc, map, "minor", &sp->minor);
+    if (!s) s = opt_double(pc, map, "minor_radius", &sp->minor);
     if (!s) s = opt_int(pc, map, "segments", 3, 100000, &sp->segments);
     if (!s) s = opt_int(pc, map, "rings", 2, 100000, &sp->rings);
     if (!s) s = opt_int(pc, map, "sides", 3, 100000, &sp->sides);
@@ -268,18 +270,44 @@ static sp_status read_shape_params(const pctx *pc, struct fy_node *map,
     return s;
 }
 
+/* Other names users write for the built-in shapes. */
+static const char *canonical_shape(const char *shape)
+{
+    static const char *const alias[][2] = {
+        {"square_plate", "square"}, {"revolution", "revolve"},
+        {"surface_of_revolution", "revolve"}, {"inline", "mesh"}};
+    for (size_t i = 0; i < sizeof alias / sizeof alias[0]; i++)
+        if (!strcmp(shape, alias[i][0]))
+            return alias[i][1];
+    return shape;
+}
+
+static int is_shape_name(const char *shape)
+{
+    static const char *const names[] = {"cube", "box", "square", "plate", "sphere",
+                                        "cylinder", "torus"};
+    shape = canonical_shape(shape);
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (!strcmp(shape, names[i]))
+            return 1;
+    return 0;
+}
+
 static sp_status build_shape(const pctx *pc, struct fy_node *map, const char *shape,
                              sp_mesh *out)
 {
     static const char *const k_cube[] = {"shape", "size", NULL};
     static const char *const k_sphere[] = {"shape", "radius", "segments", "rings", NULL};
     static const char *const k_cyl[] = {"shape", "radius", "height", "segments", "caps", NULL};
-    static const char *const k_torus[] = {"shape", "major", "minor", "segments", "sides", NULL};
+    static const char *const k_torus[] = {"shape",        "major",        "minor",
+                                          "major_radius", "minor_radius", "segments",
+                                          "sides",        NULL};
     static const char *const k_rev[] = {"shape", "profile", "segments", NULL};
     static const char *const k_mesh[] = {"shape", "vertices", "faces", NULL};
     shape_params sp = {{10, 10, 10}, 5, 10, 8, 3, 32, 16, 16, 1};
     sp_context *ctx = pc->ctx;
     sp_status s;
+    shape = canonical_shape(shape);
     const char *const *keys = !strcmp(shape, "sphere")     ? k_sphere
                               : !strcmp(shape, "cylinder") ? k_cyl
                               : !strcmp(shape, "torus")    ? k_torus
@@ -293,7 +321,7 @@ static sp_status build_shape(const pctx *pc, struct fy_node *map, const char *sh
         return sp_yaml_fail(ctx, SP_ERR_PARSE, pc->path, lookup(map, "shape"),
                             "unknown shape '%s' (cube, box, square, plate, sphere, "
                             "cylinder, torus, revolve, mesh)", shape);
-    if ((s = check_keys(pc, map, "the model", keys)))
+    if (map && (s = check_keys(pc, map, "the model", keys)))
         return s;
     if (!strcmp(shape, "mesh"))
         return parse_inline_mesh(pc, map, out);
@@ -347,6 +375,13 @@ static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
             return s;
         dir_of(pc->path, dir, sizeof dir);
         snprintf(full, sizeof full, "%s%s", buf[0] == '/' ? "" : dir, buf);
+        /* `model: torus` names a built-in shape with its default
+         * parameters, unless a file of that name is there. */
+        FILE *probe = is_shape_name(buf) ? fopen(full, "rb") : NULL;
+        if (is_shape_name(buf) && !probe)
+            return build_shape(pc, NULL, buf, out);
+        if (probe)
+            fclose(probe);
         s = sp_mesh_load_file(pc->ctx, full, out);
         return s ? relocate(pc, n, s) : SP_OK;
     }
