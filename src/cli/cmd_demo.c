@@ -28,6 +28,8 @@ static const char HELP[] =
     "  fringe.png    8-bit greyscale image of the fringe\n"
     "  fringe.raw    the display's 8-bit stream\n"
     "  fringe.json   sidecar: display parameters and byte mapping\n"
+    "  view.png      what an eye at the view-zone centre sees, focused on the F\n"
+    "                (numerical reconstruction; view.json records its scale)\n"
     "\n"
     "options:\n"
     "  -o, --output DIR   output folder (created if missing)\n"
@@ -96,6 +98,22 @@ static sp_status build_scene(const sp_display *d, sp_pointset *ps)
     return s ? SP_ERR_NOMEM : SP_OK;
 }
 
+/* What an eye at the view-zone centre sees, focused at the F's mean depth
+ * (z = -60 mm), gamma 2 so that the fainter points show. */
+static sp_status write_view(sp_context *ctx, const sp_display *d, const float *frame,
+                            const char *path)
+{
+    sp_view_opts vo;
+    sp_view_opts_default(&vo);
+    vo.focus_mm = -60.0;
+    sp_view_image im;
+    sp_status s = sp_view_render(ctx, d, frame, &vo, &im);
+    if (!s)
+        s = sp_view_write(ctx, d, &im, path, 0.0, 2.0, "demo");
+    sp_view_image_free(&im);
+    return s;
+}
+
 static int parse_args(sp_cli_common *c, int argc, char **argv, const char **dir)
 {
     for (int i = 1; i < argc; i++) {
@@ -122,7 +140,7 @@ static int parse_args(sp_cli_common *c, int argc, char **argv, const char **dir)
 
 static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
 {
-    char pts[4096], npy[4096], png[4096], raw[4096], side[4096];
+    char pts[4096], npy[4096], png[4096], raw[4096], side[4096], view[4096];
     if (snprintf(pts, sizeof pts, "%s/points.hiro", dir) >= (int)sizeof pts - 8) {
         sp_fail(ctx, SP_ERR_INVALID, "%s: output folder name too long", dir);
         return sp_cli_error(ctx);
@@ -131,6 +149,7 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
     snprintf(png, sizeof png, "%s/fringe.png", dir);
     snprintf(raw, sizeof raw, "%s/fringe.raw", dir);
     snprintf(side, sizeof side, "%s/fringe.json", dir);
+    snprintf(view, sizeof view, "%s/view.png", dir);
     if (sp_cli_mkdirs(dir)) {
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output folder", dir);
         return sp_cli_error(ctx);
@@ -159,6 +178,15 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
         s = sp_fringe_frame(ctx, d, &ps, frame);
     if (!s)
         s = sp_encode_write(ctx, d, frame, &o, outs, 3);
+    int have_view = 0;
+    if (!s) {
+        /* The fringe outputs are complete; a display the viewer cannot
+         * handle (too large a view table, say) only loses the picture. */
+        have_view = write_view(ctx, d, frame, view) == SP_OK;
+        if (!have_view)
+            sp_warn(ctx, "%s not written: %s", view, ctx->error);
+        ctx->error[0] = '\0';
+    }
     free(frame);
     size_t npoints = sp_pointset_count(&ps);
     sp_pointset_free(&ps);
@@ -167,6 +195,8 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
     printf("scanplane demo: %zu points on %d scanplanes x %d samples\n", npoints,
            d->scanplanes, d->samples);
     printf("wrote %s\nwrote %s\nwrote %s\nwrote %s\nwrote %s\n", pts, npy, png, raw, side);
+    if (have_view)
+        printf("wrote %s\n", view);
     return 0;
 }
 
