@@ -573,32 +573,27 @@ static sp_status parse_objects(const pctx *pc, struct fy_node *n, sp_scene *sc)
 /* Lights, view, animation                                           */
 /* ---------------------------------------------------------------- */
 
-static sp_status parse_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
+static sp_status set_ambient(const pctx *pc, struct fy_node *v, sp_scene *sc)
+{
+    sp_status s = sp_yaml_double(pc->ctx, pc->path, v, "ambient", &sc->ambient);
+    if (!s && sc->ambient < 0)
+        s = sp_yaml_fail(pc->ctx, SP_ERR_RANGE, pc->path, v, "'ambient' must be >= 0");
+    return s;
+}
+
+/* A point or directional light from the mapping v (position or direction,
+ * intensity; `type` too when allow_type). */
+static sp_status add_light(const pctx *pc, struct fy_node *v, int point, int allow_type,
+                           sp_scene *sc)
 {
     static const char *const kpoint[] = {"position", "intensity", NULL};
     static const char *const kdir[] = {"direction", "intensity", NULL};
-    sp_status s = need_mapping(pc, item, "light (- ambient: L, - point: {...}, - directional: {...})");
-    if (s)
-        return s;
-    if (fy_node_mapping_item_count(item) != 1)
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, item,
-                            "each light holds exactly one of ambient, point, directional");
-    struct fy_node_pair *p = fy_node_mapping_get_by_index(item, 0);
-    struct fy_node *v = fy_node_pair_value(p);
-    char key[KEYBUF];
-    sp_yaml_key(p, key, sizeof key);
-    if (!strcmp(key, "ambient")) {
-        if ((s = sp_yaml_double(pc->ctx, pc->path, v, "ambient", &sc->ambient)))
-            return s;
-        return sc->ambient < 0 ? sp_yaml_fail(pc->ctx, SP_ERR_RANGE, pc->path, v,
-                                              "'ambient' must be >= 0")
-                               : SP_OK;
-    }
-    int point = !strcmp(key, "point");
-    if (!point && strcmp(key, "directional"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
-                            "unknown light '%s' (ambient, point, directional)", key);
-    if ((s = need_mapping(pc, v, key)) || (s = check_keys(pc, v, key, point ? kpoint : kdir)))
+    static const char *const kpoint_t[] = {"type", "position", "intensity", NULL};
+    static const char *const kdir_t[] = {"type", "direction", "intensity", NULL};
+    const char *key = point ? "point" : "directional";
+    const char *const *keys = allow_type ? (point ? kpoint_t : kdir_t) : (point ? kpoint : kdir);
+    sp_status s;
+    if ((s = need_mapping(pc, v, key)) || (s = check_keys(pc, v, key, keys)))
         return s;
     sp_light *nl = realloc(sc->lights, (size_t)(sc->nlights + 1) * sizeof *nl);
     if (!nl)
@@ -629,17 +624,89 @@ static sp_status parse_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
     return SP_OK;
 }
 
-static sp_status parse_lights(const pctx *pc, struct fy_node *n, sp_scene *sc)
+/* `- {type: point|directional|ambient, ...}`: the same lights, spelt with a
+ * type key (ambient takes `intensity` or `level`). */
+static sp_status parse_typed_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
 {
-    sp_status s = need_sequence(pc, n, "lights");
+    static const char *const kamb[] = {"type", "intensity", "level", NULL};
+    char type[KEYBUF];
+    struct fy_node *t = lookup(item, "type");
+    sp_status s = sp_yaml_text(pc->ctx, pc->path, t, "type", type, sizeof type);
     if (s)
         return s;
+    if (!strcmp(type, "ambient")) {
+        struct fy_node *v = lookup(item, "intensity") ? lookup(item, "intensity")
+                                                      : lookup(item, "level");
+        if ((s = check_keys(pc, item, "ambient light", kamb)))
+            return s;
+        if (!v)
+            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, item,
+                                "an ambient light needs 'intensity'");
+        return set_ambient(pc, v, sc);
+    }
+    if (strcmp(type, "point") && strcmp(type, "directional"))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, t,
+                            "unknown light type '%s' (ambient, point, directional)", type);
+    return add_light(pc, item, !strcmp(type, "point"), 1, sc);
+}
+
+/* One pair `ambient: L`, `point: {...}` or `directional: {...}`; a list of
+ * lights of that kind is accepted as the value too. */
+static sp_status parse_light_pair(const pctx *pc, struct fy_node_pair *p, sp_scene *sc)
+{
+    struct fy_node *v = fy_node_pair_value(p);
+    char key[KEYBUF];
+    sp_yaml_key(p, key, sizeof key);
+    if (!strcmp(key, "ambient"))
+        return set_ambient(pc, v, sc);
+    int point = !strcmp(key, "point");
+    if (!point && strcmp(key, "directional"))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
+                            "unknown light '%s' (ambient, point, directional)", key);
+    if (v && fy_node_is_sequence(v)) {
+        void *it = NULL;
+        struct fy_node *item;
+        sp_status s = SP_OK;
+        while (!s && (item = fy_node_sequence_iterate(v, &it)))
+            s = add_light(pc, item, point, 0, sc);
+        return s;
+    }
+    return add_light(pc, v, point, 0, sc);
+}
+
+static sp_status parse_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
+{
+    sp_status s = need_mapping(pc, item, "light (- ambient: L, - point: {...}, - directional: {...})");
+    if (s)
+        return s;
+    if (lookup(item, "type"))
+        return parse_typed_light(pc, item, sc);
+    if (fy_node_mapping_item_count(item) != 1)
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, item,
+                            "each light holds exactly one of ambient, point, directional");
+    return parse_light_pair(pc, fy_node_mapping_get_by_index(item, 0), sc);
+}
+
+/* `lights:` is a list of lights, or one mapping {ambient: L, point: ...,
+ * directional: ...}. */
+static sp_status parse_lights(const pctx *pc, struct fy_node *n, sp_scene *sc)
+{
+    if (!n || !(fy_node_is_sequence(n) || fy_node_is_mapping(n)))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
+                            "'lights' must be a list of lights or a mapping");
     /* Given lights replace the defaults entirely. */
     free(sc->lights);
     sc->lights = NULL;
     sc->nlights = 0;
     sc->ambient = 0.0;
     void *it = NULL;
+    sp_status s = SP_OK;
+    if (fy_node_is_mapping(n)) {
+        struct fy_node_pair *p;
+        while (!s && (p = fy_node_mapping_iterate(n, &it)))
+            s = parse_light_pair(pc, p, sc);
+        return s;
+    }
     struct fy_node *item;
     while (!s && (item = fy_node_sequence_iterate(n, &it)))
         s = parse_light(pc, item, sc);

@@ -68,6 +68,50 @@ TEST(long_shape_names)
               ctx.error);
 }
 
+/* The three spellings of the same lights give the same scene lights. */
+static int load_lights(const char *lights, sp_scene *sc)
+{
+    char text[1024];
+    snprintf(text, sizeof text, "objects:\n  - model: cube\n%s", lights);
+    sp_test_write("alias_lights.yaml", text);
+    int ok = sp_scene_load(&ctx, "alias_lights.yaml", sc) == SP_OK;
+    if (!ok)
+        fprintf(stderr, "%s\n", ctx.error);
+    return ok;
+}
+
+TEST(light_spellings_agree)
+{
+    const char *forms[] = {
+        "lights:\n  - ambient: 0.3\n  - point: {position: [1, 2, 3], intensity: 0.5}\n"
+        "  - directional: {direction: [0, 0, 2], intensity: 0.7}\n",
+        "lights:\n  - {type: ambient, intensity: 0.3}\n"
+        "  - {type: point, position: [1, 2, 3], intensity: 0.5}\n"
+        "  - {type: directional, direction: [0, 0, 2], intensity: 0.7}\n",
+        "lights:\n  ambient: 0.3\n  point: [{position: [1, 2, 3], intensity: 0.5}]\n"
+        "  directional: {direction: [0, 0, 2], intensity: 0.7}\n"};
+    for (int f = 0; f < 3; f++) {
+        sp_scene sc;
+        CHECK_MSG(load_lights(forms[f], &sc), "form %d", f);
+        if (sc.nlights != 2) {
+            CHECK_MSG(0, "form %d: %d lights", f, sc.nlights);
+            sp_scene_free(&sc);
+            continue;
+        }
+        CHECK_NEAR(sc.ambient, 0.3, 0);
+        CHECK(sc.lights[0].kind == SP_LIGHT_POINT && sc.lights[1].kind == SP_LIGHT_DIRECTIONAL);
+        CHECK_NEAR(sc.lights[0].v.z, 3.0, 0);
+        CHECK_NEAR(sc.lights[0].intensity, 0.5, 0);
+        CHECK_NEAR(sc.lights[1].v.z, 1.0, 1e-15); /* normalised direction */
+        CHECK_NEAR(sc.lights[1].intensity, 0.7, 0);
+        sp_scene_free(&sc);
+    }
+    sp_scene sc;
+    CHECK(!load_lights("lights:\n  - {type: spot, position: [0, 0, 1]}\n", &sc));
+    CHECK_MSG(strstr(ctx.error, "alias_lights.yaml:4:") && strstr(ctx.error, "spot"), "%s",
+              ctx.error);
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -75,5 +119,6 @@ int main(void)
     RUN(bare_shape_name_is_the_default_shape);
     RUN(radius_spellings_agree);
     RUN(long_shape_names);
+    RUN(light_spellings_agree);
     return sp_test_summary();
 }
