@@ -36,7 +36,8 @@ static const char HELP[] =
     "  --sweep N          N eyes evenly across the view zone (pupil inside it)\n"
     "  --focus-sweep Z0:Z1:N  N focus depths from Z0 to Z1\n"
     "                     sweeps write <stem>.gif (looping) and <stem>_NNN.png\n"
-    "                     frames (+ .json), stem from -o (default view)\n"
+    "                     frames (+ .json), stem from the first -o (default\n"
+    "                     view); each -o FILE.npy adds FILE_NNN.npy frames\n"
     "  --delay CS         GIF frame time, 1/100 s (default 8)\n"
     "  --gamma G          PNG/GIF tone: (I / max)^(1/G) (default 1: linear)\n"
     "%s";
@@ -116,6 +117,11 @@ static int view_arg(view_args *v, int argc, char **argv, int *i)
     case 1:
         ok = parse_pair(s, ',', &x, &y, &hb);
         v->o.eye_x_mm = x;
+        /* the library reads eye_z <= 0 as "the viewer distance": an eye
+         * asked for at or behind the hologram must not silently move there */
+        if (ok && hb && !(y > 0))
+            return sp_cli_usage("view", "--eye %s: the eye's Z must be > 0 mm (in front "
+                                "of the hologram)", s), -1;
         if (ok && hb)
             v->o.eye_z_mm = y;
         break;
@@ -208,6 +214,8 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     if (kind == SP_SWEEP_EYE &&
         sp_view_zone(ctx, &c->display, v->o.eye_z_mm, v->o.pupil_mm, &from, &to))
         return sp_cli_error(ctx);
+    if (kind == SP_SWEEP_EYE && n == 1) /* one eye "across" the zone: its centre */
+        from = to = 0.5 * (from + to);
     sp_view_image *ims = calloc((size_t)n, sizeof *ims);
     if (!ims)
         return fprintf(stderr, "scanplane: out of memory\n"), 1;
@@ -224,6 +232,19 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
         snprintf(path, sizeof path, "%s_%03d.png", stem, i);
         if (sp_view_write(ctx, &c->display, &ims[i], path, scale, v->gamma, v->fringe))
             rc = sp_cli_error(ctx);
+    }
+    /* An -o FILE.npy asks for the intensities too: <its stem>_NNN.npy. */
+    for (int k = 0; !rc && k < v->nout; k++) {
+        const char *dot = strrchr(v->out[k], '.');
+        if (!dot || strcmp(dot, ".npy"))
+            continue;
+        char nstem[4000];
+        snprintf(nstem, sizeof nstem, "%.*s", (int)(dot - v->out[k]), v->out[k]);
+        for (int i = 0; !rc && i < n; i++) {
+            snprintf(path, sizeof path, "%s_%03d.npy", nstem, i);
+            if (sp_view_write(ctx, &c->display, &ims[i], path, scale, v->gamma, v->fringe))
+                rc = sp_cli_error(ctx);
+        }
     }
     snprintf(path, sizeof path, "%s.gif", stem);
     if (!rc && sp_view_write_gif(ctx, &c->display, ims, n, path, scale, v->gamma, v->delay))

@@ -338,6 +338,20 @@ static void u_at(const fr_setup *s, const fr_work *w, sp_backend backend,
     }
 }
 
+/* An overflow (absurd amplitudes, or a point so close to the hologram that
+ * g(r) at a sample exceeds the float range) must not reach the outputs as
+ * inf or NaN: name the first such sample.  row < 0: a single line. */
+static sp_status overflow_error(sp_context *ctx, int row, size_t i, double v)
+{
+    char where[48] = "";
+    if (row >= 0)
+        snprintf(where, sizeof where, "scanplane %d, ", row);
+    return sp_fail(ctx, SP_ERR_RANGE,
+                   "fringe: %ssample %zu: the intensity is not finite (%g): an amplitude "
+                   "too large or a point too close to the hologram (z near 0)",
+                   where, i, v);
+}
+
 static sp_status line_impl(sp_context *ctx, const sp_display *d,
                            const sp_line *line, sp_backend backend, int isa,
                            double *out)
@@ -364,6 +378,9 @@ static sp_status line_impl(sp_context *ctx, const sp_display *d,
         out[i] = intensity(d, re, im);
     }
     fr_work_free(&w);
+    for (size_t i = 0; i < (size_t)d->samples; i++)
+        if (!isfinite(out[i]))
+            return overflow_error(ctx, -1, i, out[i]);
     return SP_OK;
 }
 
@@ -455,6 +472,12 @@ sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
     if (nomem)
         return sp_fail(ctx, SP_ERR_NOMEM, "fringe: no memory for per-thread line scratch "
                        "(%d samples)", d->samples);
+    for (int j = 0; j < rows; j++) {
+        const float *row = frame + (size_t)j * (size_t)d->samples;
+        for (size_t i = 0; i < (size_t)d->samples; i++)
+            if (!isfinite(row[i]))
+                return overflow_error(ctx, j, i, row[i]);
+    }
     sp_progress(ctx, "fringe", 1.0);
     return SP_OK;
 }

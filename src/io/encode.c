@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 void sp_encode_opts_default(sp_encode_opts *o)
 {
@@ -392,6 +393,14 @@ static sp_status write_sidecar(sp_context *ctx, const sp_display *d, const char 
         char other[4096];
         if (sidecar_path(paths[i], other, sizeof other) || strcmp(other, side))
             continue;
+        /* the same file named twice (-o a.npy -o a.npy): one entry, since a
+         * duplicate key makes the sidecar unreadable */
+        int dup = 0;
+        for (int k = 0; k < i && !dup; k++)
+            dup = !sidecar_path(paths[k], other, sizeof other) && !strcmp(other, side) &&
+                  !strcmp(base_name(paths[k]), base_name(paths[i]));
+        if (dup)
+            continue;
         fprintf(f, "%s\n    ", first ? "" : ",");
         json_string(f, base_name(paths[i]));
         fprintf(f, ": {\"encoding\": \"%s\", \"lo\": %.17g, \"hi\": %.17g}",
@@ -415,6 +424,14 @@ static sp_status check_outputs(sp_context *ctx, const char *const *paths, int n)
                            paths[i] ? paths[i] : "(null)");
         if (sidecar_path(paths[i], side, sizeof side))
             return sp_fail(ctx, SP_ERR_INVALID, "%s: path too long", paths[i]);
+        /* Every folder must take files before the first is written: a later
+         * failure would leave earlier outputs without their sidecar. */
+        char dir[4096];
+        size_t dl = (size_t)(base_name(paths[i]) - paths[i]);
+        snprintf(dir, sizeof dir, "%.*s", (int)dl, paths[i]);
+        if (access(dl ? dir : ".", W_OK | X_OK) != 0)
+            return sp_fail(ctx, SP_ERR_IO, "%s: cannot write into the folder '%s': %s",
+                           paths[i], dl ? dir : ".", strerror(errno));
     }
     return SP_OK;
 }
@@ -470,6 +487,7 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *fra
 
 typedef struct {
     int have;          /* a sidecar entry for this file was found */
+    int have_display;  /* the display came from a sidecar (with or without entry) */
     char encoding[16];
     double lo, hi;
 } file_info;
@@ -508,6 +526,21 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
     else if (!entry || !fy_node_is_mapping(entry))
         s = sp_fail(ctx, SP_ERR_PARSE, "%s: no entry for '%s' under \"files\"", side,
                     base_name(path));
+    if (s && !fs && kind_of(path) != ENC_RAW) {
+        /* Not a fringe sidecar but perhaps a plain display file beside the
+         * fringe (a .npy needs no mapping, a PNG has its text chunks): it
+         * gives the display.  A fringe sidecar without an entry for this file
+         * stays an error: it describes other files, maybe another display. */
+        char why[SP_ERROR_MAX];
+        snprintf(why, sizeof why, "%s", ctx->error);
+        fy_document_destroy(doc);
+        if (sp_display_load(ctx, d, side))
+            return sp_fail(ctx, SP_ERR_PARSE, "%s (and not a display file either)", why);
+        sp_warn(ctx, "%s; using its display", why);
+        ctx->error[0] = '\0';
+        fi->have_display = 1;
+        return SP_OK;
+    }
     struct fy_node *enc = s ? NULL : fy_node_mapping_lookup_by_string(entry, "encoding", -1);
     if (!s)
         s = sp_yaml_text(ctx, side, enc, "encoding", fi->encoding, sizeof fi->encoding);
@@ -520,7 +553,7 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
     fy_document_destroy(doc);
     if (!s)
         s = sp_display_load(ctx, d, side);
-    fi->have = !s;
+    fi->have = fi->have_display = !s;
     return s;
 }
 
@@ -638,7 +671,7 @@ sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *
             return sp_fail(ctx, SP_ERR_PARSE, "%s: sidecar says encoding '%s', expected npy",
                            path, fi.encoding);
         s = sp_npy_read_f32(ctx, path, frame, rows, cols);
-        if (!s && !fi.have) {
+        if (!s && !fi.have_display) {
             /* No record: the default display, sized to the array. */
             sp_warn(ctx, "%s: no sidecar, assuming the default display", path);
             d->scanplanes = *rows;

@@ -100,7 +100,8 @@ static sp_status check_opts(sp_context *ctx, const sp_display *d, const sp_view_
     if (o->columns < 0 || o->columns > SPV_MAX_COLUMNS)
         return sp_fail(ctx, SP_ERR_INVALID, "view: columns %d outside [0, %d]", o->columns,
                        SPV_MAX_COLUMNS);
-    if (!isfinite(o->x_min_mm) || !isfinite(o->x_max_mm) || o->x_min_mm > o->x_max_mm)
+    if (!isfinite(o->x_min_mm) || !isfinite(o->x_max_mm) || o->x_min_mm > o->x_max_mm ||
+        !isfinite(o->x_max_mm - o->x_min_mm))
         return sp_fail(ctx, SP_ERR_INVALID, "view: span x_min %g > x_max %g", o->x_min_mm,
                        o->x_max_mm);
     return SP_OK;
@@ -140,6 +141,12 @@ static sp_status choose_band(sp_context *ctx, const sp_display *d, spv_geom *g)
     /* padding: the period M pitch must exceed twice the line plus pupil
      * plus margins (at least 2 N), so that periodic copies stay clear */
     double need = 2.0 * (hhi - hlo + g->pupil + 2.0 * fres) / g->pitch;
+    /* Beyond 2 N the padding grows as sqrt(Z): cap it (an eye thousands of
+     * km away would ask for gigabytes, or overflow the int length). */
+    if (need > 2.0 * g->N && need > SPV_MAX_PAD)
+        return sp_fail(ctx, SP_ERR_RANGE,
+                       "view: eye at z = %g mm is too far: the line would need a %.3g-sample "
+                       "padded spectrum (at most %.3g)", g->ze, need, SPV_MAX_PAD);
     g->M = need > 2.0 * g->N ? 2 * (int)ceil(0.5 * need) : 2 * g->N;
     g->df = 1.0 / (g->M * g->pitch);
     g->m_lo = (long)ceil((g->s_lo - g->sin_theta) / g->lambda / g->df);
@@ -464,6 +471,19 @@ static void fill_image_record(const spv_geom *g, sp_view_image *out)
     out->band_hi = g->s_hi;
 }
 
+/* A NaN or infinity in the fringe would spread through both FFTs to every
+ * column of its line and give an image of NaNs: refuse it by name. */
+static sp_status check_finite(sp_context *ctx, const float *v, int rows, int n)
+{
+    for (int j = 0; j < rows; j++)
+        for (int i = 0; i < n; i++)
+            if (!isfinite(v[(size_t)j * n + i]))
+                return sp_fail(ctx, SP_ERR_RANGE,
+                               "view: fringe sample %d of scanplane %d is not finite (%g)",
+                               i, j, (double)v[(size_t)j * n + i]);
+    return SP_OK;
+}
+
 sp_status sp_view_render(sp_context *ctx, const sp_display *d, const float *frame,
                          const sp_view_opts *o, sp_view_image *out)
 {
@@ -472,6 +492,8 @@ sp_status sp_view_render(sp_context *ctx, const sp_display *d, const float *fram
         return sp_fail(ctx, SP_ERR_INVALID, "view: no fringe frame");
     spv_geom g;
     sp_status s = spv_geom_init(ctx, d, o, &g);
+    if (!s)
+        s = check_finite(ctx, frame, g.rows, g.N);
     if (s)
         return s;
     out->data = malloc(sizeof(float) * (size_t)g.rows * g.cols);
@@ -498,6 +520,9 @@ sp_status sp_view_pupil_field(sp_context *ctx, const sp_display *d, const float 
     *n = 0;
     spv_geom g;
     sp_status s = spv_geom_init(ctx, d, o, &g);
+    if (!s)
+        s = line ? check_finite(ctx, line, 1, g.N)
+                 : sp_fail(ctx, SP_ERR_INVALID, "view: no fringe line");
     if (s)
         return s;
     spv_plan *p;

@@ -11,6 +11,7 @@
 #define SPV_AUTO_COLUMNS 8192 /* cap of the automatic column count       */
 #define SPV_MAX_KERNEL 1.5e8  /* columns x pupil samples (16 bytes each)   */
 #define SPV_GUARD_CYCLES 16.0 /* virtual-only guard band: cycles per line */
+#define SPV_MAX_PAD 33554432.0 /* padded line length beyond 2 N (2^25)    */
 
 /* Everything a view needs that does not depend on the line. */
 typedef struct spv_geom {
