@@ -176,7 +176,8 @@ double sp_mesh_polygon_area(const sp_mesh *m, int p);
 sp_status sp_mesh_copy(sp_context *ctx, const sp_mesh *m, sp_mesh *out);
 /* From flat arrays: nverts xyz triples; npolys polygons of counts[p]
  * indices each, taken in order from `index`.  Checks indices, finite
- * coordinates and non-zero area (reporting polygon/vertex numbers). */
+ * coordinates, no vertex repeated in succession (a zero-length edge) and
+ * non-zero area (reporting polygon/vertex numbers). */
 sp_status sp_mesh_from_arrays(sp_context *ctx, const double *xyz, int nverts,
                               const int *counts, int npolys, const int *index,
                               sp_mesh *out);

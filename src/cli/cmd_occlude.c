@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "occlude/occlude_cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -136,7 +137,8 @@ static int parse_mm(const char *s, double *out)
 int sp_occ_cli_opts_arg(sp_occlude_opts *o, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];
-    if (!strcmp(a, "--backface-cull")) {
+    if (!strcmp(a, "--backface-cull") || !strcmp(a, "--backface-culling") ||
+        !strcmp(a, "--cull-backfaces")) {
         o->backface_cull = 1;
         return 1;
     }
@@ -173,6 +175,10 @@ int sp_occ_cli_opts_arg(sp_occlude_opts *o, int argc, char **argv, int *i)
     }
     if (parse_mm(v, dst)) {
         sp_cli_usage(argv[0], "%s expects a number, got '%s'", a, v);
+        return -1;
+    }
+    if (dst == &o->amplitude && !isfinite(*dst)) {
+        sp_cli_usage(argv[0], "--amplitude must be a finite number, got '%s'", v);
         return -1;
     }
     if (dst == &o->z_max_mm && *dst > 0) {

@@ -26,7 +26,8 @@ static const char HELP[] =
     "                                           view zone (numerical reconstruction)\n"
     "\n"
     "  -o, --output DIR   output directory (created if needed; required)\n"
-    "  --frames SPEC      'all' (default), N, or A-B (inclusive, 0-based)\n"
+    "  --frames SPEC      'all' (default), N, or A-B (inclusive, 0-based);\n"
+    "                     --frame N and --all-frames (as in occlude) also work\n"
     "  --formats LIST     fringe formats, comma separated (default npy,png,raw)\n"
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
@@ -172,13 +173,16 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
         if (sp_cli_is_help(a)) {
             printf(HELP, SP_CLI_COMMON_HELP);
             return -1;
+        } else if (!strcmp(a, "--all-frames")) { /* as in `occlude` */
+            ra->frames = "all";
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output") || !strcmp(a, "--frames") ||
+                   !strcmp(a, "--frame") ||
                    !strcmp(a, "--formats") || !strcmp(a, "--view-count")) {
             if (++i >= argc)
                 return sp_cli_usage(argv[0], "%s needs a value", a);
             if (a[1] == 'o' || !strcmp(a, "--output"))
                 ra->outdir = argv[i];
-            else if (!strcmp(a, "--frames"))
+            else if (!strcmp(a, "--frames") || !strcmp(a, "--frame"))
                 ra->frames = argv[i];
             else if (!strcmp(a, "--formats"))
                 ra->formats = argv[i];

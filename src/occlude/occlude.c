@@ -385,6 +385,9 @@ sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
     if (!(o->z_max_mm <= 0) || !(o->merge_tol_mm >= 0) || !(o->geom_eps_mm >= 0))
         return sp_fail(ctx, SP_ERR_INVALID,
                        "occlusion options: z_max_mm must be <= 0 and tolerances >= 0");
+    if (!isfinite(o->amplitude))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "occlusion options: amplitude must be finite, not %g", o->amplitude);
     sp_occlude_stats local;
     memset(&local, 0, sizeof local);
     sp_pointset pts;

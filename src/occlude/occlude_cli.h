@@ -12,7 +12,8 @@
 
 #define OCC_CLI_OPTS_HELP                                                        \
     "  --backface-cull    drop the edges of polygons whose front is seen from no\n" \
-    "                     point of the hologram (off by default, as in the seed)\n" \
+    "                     point of the hologram (off by default, as in the seed;\n" \
+    "                     also spelt --backface-culling, --cull-backfaces)\n"        \
     "  --seed N           seed of the random point phases (default 1)\n"           \
     "  --zero-phase       every point phase 0 instead of random\n"                 \
     "  --amplitude A      amplitude of every edge point (default 1)\n"             \

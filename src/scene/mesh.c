@@ -245,6 +245,11 @@ sp_status sp_mesh_from_arrays_at(sp_context *ctx, const double *xyz, int nverts,
                             ix[i], nverts);
                 break;
             }
+        for (int i = 0; i < counts[p] && !s; i++)
+            if (ix[i] == ix[(i + 1) % counts[p]])
+                s = sp_fail(ctx, SP_ERR_INVALID,
+                            "face %d is degenerate (vertex %d repeated: a zero-length edge)",
+                            p, ix[i]);
         if (!s)
             s = sp_mb_polygon(ctx, &b, ix, counts[p]);
         if (!s && sp_mesh_polygon_area(&b.m, p) <= floor_area)

@@ -296,14 +296,14 @@ static int is_shape_name(const char *shape)
 static sp_status build_shape(const pctx *pc, struct fy_node *map, const char *shape,
                              sp_mesh *out)
 {
-    static const char *const k_cube[] = {"shape", "size", NULL};
-    static const char *const k_sphere[] = {"shape", "radius", "segments", "rings", NULL};
-    static const char *const k_cyl[] = {"shape", "radius", "height", "segments", "caps", NULL};
-    static const char *const k_torus[] = {"shape",        "major",        "minor",
+    static const char *const k_cube[] = {"shape", "type", "size", NULL};
+    static const char *const k_sphere[] = {"shape", "type", "radius", "segments", "rings", NULL};
+    static const char *const k_cyl[] = {"shape", "type", "radius", "height", "segments", "caps", NULL};
+    static const char *const k_torus[] = {"shape",        "type",         "major",        "minor",
                                           "major_radius", "minor_radius", "segments",
                                           "sides",        NULL};
-    static const char *const k_rev[] = {"shape", "profile", "segments", NULL};
-    static const char *const k_mesh[] = {"shape", "vertices", "faces", NULL};
+    static const char *const k_rev[] = {"shape", "type", "profile", "segments", NULL};
+    static const char *const k_mesh[] = {"shape", "type", "vertices", "faces", NULL};
     shape_params sp = {{10, 10, 10}, 5, 10, 8, 3, 32, 16, 16, 1};
     sp_context *ctx = pc->ctx;
     sp_status s;
@@ -370,6 +370,11 @@ static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
 {
     char buf[1024], full[2048], dir[1024];
     sp_status s;
+    struct fy_node *fn = n && fy_node_is_mapping(n) && fy_node_mapping_item_count(n) == 1
+                             ? (lookup(n, "file") ? lookup(n, "file") : lookup(n, "path"))
+                             : NULL;
+    if (fn) /* `model: {file: bunny.obj}` is `model: bunny.obj` */
+        n = fn;
     if (n && fy_node_is_scalar(n)) {
         if ((s = sp_yaml_text(pc->ctx, pc->path, n, "model", buf, sizeof buf)))
             return s;
@@ -387,7 +392,36 @@ static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
     }
     if ((s = need_mapping(pc, n, "model (a file path or {shape: ...})")))
         return s;
-    struct fy_node *sh = lookup(n, "shape");
+    struct fy_node *sh = lookup(n, "shape"), *ty = lookup(n, "type");
+    if (sh && ty)
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, ty,
+                            "give 'shape' or 'type', not both");
+    if (!sh)
+        sh = ty; /* `type:` is another spelling of `shape:` */
+    if (!sh && fy_node_mapping_item_count(n) == 1) {
+        /* `{torus: {major: 8, minor: 3}}`: the shape's name as the key, its
+         * parameters (or nothing) as the value */
+        struct fy_node_pair *p = fy_node_mapping_get_by_index(n, 0);
+        struct fy_node *v = fy_node_pair_value(p);
+        sp_yaml_key(p, buf, sizeof buf);
+        const char *c = canonical_shape(buf);
+        if (is_shape_name(c) || !strcmp(c, "revolve") || !strcmp(c, "mesh")) {
+            if (v && fy_node_is_scalar(v)) { /* `{cube: }`, `{cube: ~}` */
+                size_t len;
+                const char *t = fy_node_get_scalar(v, &len);
+                if (!t || len == 0 || (len == 1 && t[0] == '~') ||
+                    (len == 4 && !strncmp(t, "null", 4)))
+                    v = NULL;
+            }
+            if (v && (s = need_mapping(pc, v, "shape parameters")))
+                return s;
+            if (!v && !is_shape_name(c)) /* revolve and mesh have no defaults */
+                return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
+                                    "shape '%s' needs its parameters (%s)", c,
+                                    !strcmp(c, "mesh") ? "vertices, faces" : "profile");
+            return build_shape(pc, v, buf, out);
+        }
+    }
     if (!sh)
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
                             "a built-in model needs 'shape:' (cube, box, square, "
@@ -401,27 +435,68 @@ static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
 /* Transforms                                                        */
 /* ---------------------------------------------------------------- */
 
+/* The rotation axis: x, y or z (either case), or a vector along one of
+ * them ([0, 1, 0]; a negative one turns the other way: *sign = -1). */
+static sp_status parse_axis(const pctx *pc, struct fy_node *an, char *axis, double *sign)
+{
+    char buf[8];
+    sp_status s;
+    *sign = 1.0;
+    if (an && fy_node_is_sequence(an)) {
+        double v[3];
+        if ((s = sp_yaml_doubles(pc->ctx, pc->path, an, "axis [x, y, z]", 3, v)))
+            return s;
+        int k = -1, nz = 0;
+        for (int i = 0; i < 3; i++)
+            if (v[i] != 0)
+                k = i, nz++;
+        if (nz != 1)
+            return sp_yaml_fail(pc->ctx, SP_ERR_RANGE, pc->path, an,
+                                "'axis' as a vector must lie along x, y or z "
+                                "(e.g. [0, 1, 0])");
+        *axis = (char)('x' + k);
+        *sign = v[k] < 0 ? -1.0 : 1.0;
+        return SP_OK;
+    }
+    if ((s = sp_yaml_text(pc->ctx, pc->path, an, "axis", buf, sizeof buf)))
+        return s;
+    if (buf[0] >= 'X' && buf[0] <= 'Z' && !buf[1])
+        buf[0] = (char)(buf[0] - 'X' + 'x');
+    if (strcmp(buf, "x") && strcmp(buf, "y") && strcmp(buf, "z"))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, an,
+                            "'axis' must be x, y or z, not '%s'", buf);
+    *axis = buf[0];
+    return SP_OK;
+}
+
 static sp_status parse_rotate(const pctx *pc, struct fy_node *n, sp_xstep *st)
 {
-    static const char *const keys[] = {"axis", "deg", "about", NULL};
-    char axis[8];
+    /* `degrees` and `angle` (in degrees) are other spellings of `deg` */
+    static const char *const keys[] = {"axis", "deg", "degrees", "angle", "about", NULL};
     sp_status s;
     if ((s = need_mapping(pc, n, "rotate ({axis: x|y|z, deg: D, about: [x, y, z]})")) ||
         (s = check_keys(pc, n, "rotate", keys)))
         return s;
-    struct fy_node *an = lookup(n, "axis"), *dn = lookup(n, "deg"), *cn = lookup(n, "about");
+    struct fy_node *an = lookup(n, "axis"), *dn = NULL, *cn = lookup(n, "about");
+    static const char *const dkeys[] = {"deg", "degrees", "angle"};
+    for (int i = 0; i < 3; i++) {
+        struct fy_node *d = lookup(n, dkeys[i]);
+        if (d && dn)
+            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, d,
+                                "rotate takes one of deg, degrees, angle");
+        if (d)
+            dn = d;
+    }
     if (!an || !dn)
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
                             "rotate needs 'axis' and 'deg'");
-    if ((s = sp_yaml_text(pc->ctx, pc->path, an, "axis", axis, sizeof axis)))
+    double sign;
+    if ((s = parse_axis(pc, an, &st->axis, &sign)))
         return s;
-    if (strcmp(axis, "x") && strcmp(axis, "y") && strcmp(axis, "z"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, an,
-                            "'axis' must be x, y or z, not '%s'", axis);
     st->kind = SP_XS_ROTATE;
-    st->axis = axis[0];
     if ((s = sp_yaml_double(pc->ctx, pc->path, dn, "deg", &st->deg)))
         return s;
+    st->deg *= sign;
     return cn ? sp_yaml_doubles(pc->ctx, pc->path, cn, "about", 3, st->v) : SP_OK;
 }
 
@@ -523,7 +598,7 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
     static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate", NULL};
+                                       "representation", "animate", "animation", NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
     sp_material_default(&o->material);
@@ -541,7 +616,12 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "transform")) &&
         (s = parse_steps(pc, v, "transform", &o->steps, &o->nsteps)))
         return s;
-    if ((v = lookup(n, "animate")) && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
+    if (lookup(n, "animate") && lookup(n, "animation"))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, lookup(n, "animation"),
+                            "give 'animate' or 'animation', not both");
+    if (!(v = lookup(n, "animate")))
+        v = lookup(n, "animation"); /* another spelling of the per-frame increments */
+    if (v && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
         return s;
     if ((v = lookup(n, "material")) && (s = parse_material(pc, v, &o->material)))
         return s;

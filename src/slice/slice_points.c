@@ -256,14 +256,19 @@ static void dedupe_line(sp_line *l, double eps)
     if (l->count < 2)
         return;
     qsort(l->pts, (size_t)l->count, sizeof *l->pts, cmp_emitter_xz);
-    int w = 0;
+    /* The kept points are sorted by (x, z).  Among kept points with exactly
+     * the x of point i (the run [rs, w)), the nearest in z is the last one,
+     * so one comparison covers the run: an edge along z (a receding
+     * horizontal edge gives many points of one x) stays linear instead of
+     * quadratic.  Kept points of other x within eps are scanned as before. */
+    int w = 0, rs = 0;
     for (int i = 0; i < l->count; i++) {
-        int dup = 0;
-        for (int k = w - 1; k >= 0 && l->pts[i].x - l->pts[k].x <= eps; k--)
-            if (fabs(l->pts[i].z - l->pts[k].z) <= eps) {
-                dup = 1;
-                break;
-            }
+        const sp_emitter *e = &l->pts[i];
+        if (w > 0 && l->pts[w - 1].x != e->x)
+            rs = w; /* e starts a new run of x */
+        int dup = w > rs && fabs(e->z - l->pts[w - 1].z) <= eps;
+        for (int k = rs - 1; !dup && k >= 0 && e->x - l->pts[k].x <= eps; k--)
+            dup = fabs(e->z - l->pts[k].z) <= eps;
         if (!dup)
             l->pts[w++] = l->pts[i];
     }

@@ -83,6 +83,21 @@ TEST(errors)
     CHECK(run("%s occlude %s", cmd) == 1);
     CHECK(!exists(p));
     CHECK(run("%s occlude %s", "--bogus 2>/dev/null") == 2);
+    /* the other spellings of --backface-cull are options, not errors */
+    const char *bf[] = {"--backface-cull", "--backface-culling", "--cull-backfaces", ""};
+    for (int k = 0; k < 4; k++) {
+        snprintf(cmd, sizeof cmd, "-o %s/bf%d.hiro --set scanplanes=16 %s -q", dir, k, bf[k]);
+        CHECK(run("%s occlude %s", cmd) == 0);
+    }
+    char cmp[8192];
+    snprintf(cmp, sizeof cmp, "cmp -s %s/bf0.hiro %s/bf1.hiro && cmp -s %s/bf0.hiro %s/bf2.hiro",
+             dir, dir, dir, dir);
+    CHECK(system(cmp) == 0);
+    snprintf(cmp, sizeof cmp, "cmp -s %s/bf0.hiro %s/bf3.hiro", dir, dir);
+    CHECK(system(cmp) != 0); /* culling changes the tumbling cubes' points */
+    snprintf(cmd, sizeof cmd, "-o %s --amplitude inf 2>/dev/null", p);
+    CHECK(run("%s occlude %s", cmd) == 2); /* refused up front, not at writing */
+    CHECK(!exists(p));
     CHECK(run("%s occlude %s", "2>/dev/null") == 2); /* no -o */
     CHECK(run("%s occlude %s", "--help >/dev/null") == 0);
     CHECK(run("%s render %s", "--help >/dev/null") == 0);
@@ -103,6 +118,38 @@ TEST(render_one_frame)
     }
     snprintf(p, sizeof p, "%s/r/frame_0001.npy", dir);
     CHECK(!exists(p));
+    /* occlude's --frame N spelling selects one frame of render too */
+    snprintf(cmd, sizeof cmd,
+             "-o %s/r1 --frame 1 --set samples=4096 --set scanplanes=8 --no-view "
+             "--no-preview -q", dir);
+    CHECK(run("%s render %s", cmd) == 0);
+    snprintf(p, sizeof p, "%s/r1/frame_0001.npy", dir);
+    CHECK(exists(p));
+    snprintf(p, sizeof p, "%s/r1/frame_0000.npy", dir);
+    CHECK(!exists(p));
+}
+
+/* README: scene objects that reach z >= 0 get a warning (occlude, not only
+ * preview); their points there are culled, the file is still written. */
+TEST(warns_in_front)
+{
+    char scene[2048], cmd[8192], p[2048], log[2048];
+    snprintf(scene, sizeof scene, "%s/front.yaml", dir);
+    snprintf(p, sizeof p, "%s/front.hiro", dir);
+    snprintf(log, sizeof log, "%s/front.log", dir);
+    sp_test_write(scene, "objects:\n  - name: nosy\n    model: {shape: cube, size: 4}\n"
+                         "    transform: [{translate: [0, 0, 1]}]\n");
+    snprintf(cmd, sizeof cmd, "%s -o %s --set scanplanes=16 2>%s", scene, p, log);
+    CHECK(run("%s occlude %s", cmd) == 0);
+    CHECK(exists(p));
+    FILE *f = fopen(log, "r");
+    char text[4096] = "";
+    if (f) {
+        size_t n = fread(text, 1, sizeof text - 1, f);
+        text[n] = '\0';
+        fclose(f);
+    }
+    CHECK_MSG(strstr(text, "nosy") && strstr(text, "z >= 0"), "stderr: %s", text);
 }
 
 int main(void)
@@ -113,5 +160,6 @@ int main(void)
     RUN(all_frames_naming);
     RUN(errors);
     RUN(render_one_frame);
+    RUN(warns_in_front);
     return sp_test_summary();
 }

@@ -396,6 +396,11 @@ TEST(cull_limits_and_threads)
     ctx.quiet = 1;
     CHECK(sp_occlude_meshes(&ctx, &d, m, NB, &o, &b, NULL) == SP_ERR_INVALID);
     sp_pointset_free(&b);
+    o.z_max_mm = 0;
+    o.amplitude = INFINITY; /* would only fail when the point file is written */
+    CHECK(sp_occlude_meshes(&ctx, &d, m, NB, &o, &b, NULL) == SP_ERR_INVALID);
+    CHECK(strstr(ctx.error, "amplitude") != NULL);
+    sp_pointset_free(&b);
     sp_pointset_free(&a);
     for (int i = 0; i < NB; i++)
         occ_mesh_free(&m[i]);

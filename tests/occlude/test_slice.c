@@ -4,6 +4,7 @@
  * scanplane positions y_j = (7.5 - j) mm (16 scanplanes, 1 mm apart).
  */
 #include "harness.h"
+#include <time.h>
 #include "occ_scenes.h"
 #include "scanplane.h"
 
@@ -318,6 +319,31 @@ TEST(bad_mesh_is_an_error)
     occ_mesh_free(&m);
 }
 
+/* A long horizontal edge along z gives many points of one x in one line:
+ * the duplicate merge must stay linear there (it was quadratic: ~2e9
+ * comparisons here, seconds) and still merge only true duplicates. */
+TEST(long_edge_along_z_is_fast)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_display d;
+    occ_display(&d, 2, 0.01); /* planes at y = +-0.005 */
+    sp_occlude_opts o = opts();
+    sp_vec3 v[4] = {{0, -0.005, -10}, {0, -0.005, -610}, {0.5, -0.005, -610}, {0.5, -0.005, -10}};
+    sp_mesh m;
+    occ_poly(&m, v, 4);
+    sp_pointset ps;
+    clock_t t0 = clock();
+    CHECK(sp_slice_points(&ctx, &d, &m, 1, &o, &ps, NULL) == SP_OK);
+    double cpu = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    /* the edges along z: ceil(600 / 0.01) points each, along x: 50 each;
+     * every point on scanplane 1, none a duplicate */
+    CHECK(ps.lines[1].count == 2 * 60000 + 2 * 50 && ps.lines[0].count == 0);
+    CHECK_MSG(cpu < 1.0, "slicing took %.2f s of CPU", cpu);
+    sp_pointset_free(&ps);
+    occ_mesh_free(&m);
+}
+
 int main(void)
 {
     RUN(steep_and_shallow_counts);
@@ -328,5 +354,6 @@ int main(void)
     RUN(masks_of_a_nonconvex_face);
     RUN(backface_cull_drops_edges_of_two_back_faces);
     RUN(bad_mesh_is_an_error);
+    RUN(long_edge_along_z_is_fast);
     return sp_test_summary();
 }

@@ -476,6 +476,11 @@ TEST(bad_inputs_are_located)
                  "objects:\n  - model:\n      shape: mesh\n      vertices: [[0,0,0],[1,0,0],[2,0,0],[0,1,0]]\n"
                  "      faces: [[0,1,3], [0,1,2]]\n",
                  "sc_degen.yaml:5:25", "degenerate");
+    /* a repeated vertex (zero-length edge) is degenerate even with area */
+    expect_error("sc_repeat.yaml",
+                 "objects:\n  - model:\n      shape: mesh\n      vertices: [[0,0,0],[1,0,0],[0,1,0]]\n"
+                 "      faces: [[0,1,2], [0,1,1,2]]\n",
+                 "sc_repeat.yaml:5:25", "degenerate");
     expect_error("sc_two.yaml",
                  "objects:\n  - model:\n      shape: mesh\n      vertices: [[0,0,0],[1,0,0],[2,0,0]]\n"
                  "      faces: [[0,1]]\n",
