@@ -56,8 +56,18 @@ typedef struct sp_occlude_opts {
     double x_min_mm, x_max_mm; /* x limits (default -1e9, +1e9)              */
     double merge_tol_mm;   /* shadows closer than this are merged, and a
                               point is dropped when one shadow covers its
-                              contribution range to within this (default
-                              1e-6 mm = 1 nm, a thousandth of a sample)      */
+                              visibility span (below) to within this
+                              (default 1e-6 mm = 1 nm, a thousandth of a
+                              sample)                                        */
+    int range_only;        /* 0 (default, the seed's rule): visibility is
+                              judged over the whole hologram extent: a point
+                              is dropped when its occluded regions cover the
+                              whole hologram, and its visible regions are the
+                              complement within the hologram.  1: only over
+                              its contribution range (Nyquist interval within
+                              the hologram), the only part the fringe uses:
+                              fewer points and masks to handle, the same
+                              fringe.                                        */
     double geom_eps_mm;    /* geometric snapping: a vertex this close to a
                               scanplane lies on it; a point this close to a
                               mask's line is collinear with it; duplicate

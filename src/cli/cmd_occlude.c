@@ -146,6 +146,10 @@ int sp_occ_cli_opts_arg(sp_occlude_opts *o, int argc, char **argv, int *i)
         o->random_phase = 0;
         return 1;
     }
+    if (!strcmp(a, "--range-only")) {
+        o->range_only = 1;
+        return 1;
+    }
     if (!strcmp(a, "--all-pairs")) {
         o->accelerate = 0;
         return 1;

@@ -25,18 +25,17 @@
  * Each shadow, clipped to the hologram extent, is union-inserted into the
  * point's occluded list (sp_extents_insert, merge tolerance merge_tol_mm).
  * A point is dropped (stage 6) when one occluded extent covers its
- * contribution range (Nyquist interval within the hologram) to within
- * merge_tol_mm: it could not add anything to the fringe.  This is the
- * seed's "covers the whole hologram" test tightened to the part of the
- * hologram the point can reach; the fringe output is identical.  The others
- * get the complement of the occluded list within that contribution range
- * (stage 7; the seed inverted within the whole hologram, but the fringe
- * engine never uses a point outside its range, so the fringe is the same).
+ * visibility span to within merge_tol_mm; the others get the complement of
+ * the occluded list within that span (stage 7).  The span is, as in the
+ * seed, the whole hologram extent; with opts.range_only it is the point's
+ * contribution range (Nyquist interval within the hologram), the only part
+ * the fringe engine uses: points hidden there are dropped too, and the
+ * fringe is the same.
  *
  * Acceleration (opts.accelerate): masks of a line are sorted by their
  * nearest depth (max z, clipped to 0), so the loop for a point stops at the
  * first mask wholly behind it; masks wholly outside the cone from the point
- * through its contribution range are skipped (their shadows miss it); and
+ * through its visibility span are skipped (their shadows miss it); and
  * the loop stops as soon as the point is fully occluded.  The plain
  * all-pairs loop is sp_occlude_point; both give the same output.
  */
@@ -231,7 +230,7 @@ static sp_status occlude_sorted(const sp_display *d, const sp_emitter *e,
     double h0, h1, s0, s1;
     sp_display_extent(d, &h0, &h1);
     sp_extents_clear(occ);
-    /* The cone from P through the ends of its contribution range: rays
+    /* The cone from P through the ends of its visibility span: rays
      * d_lo = (lo - px, -pz), d_hi = (hi - px, -pz).  A mask with both ends
      * strictly left of the d_lo line or right of the d_hi line misses the
      * cone, so its shadow misses [lo, hi]: skipped (exact, no tolerance
@@ -284,6 +283,8 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
             c->dropped++;
             continue;
         }
+        if (!o->range_only) /* the seed's span: the whole hologram */
+            sp_display_extent(d, &lo, &hi);
         if (sm) {
             st = occlude_sorted(d, e, sm, nm, lo, hi, o, &occ, c);
         } else {

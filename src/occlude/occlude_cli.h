@@ -20,7 +20,9 @@
     "  --z-min MM, --z-max MM, --x-min MM, --x-max MM\n"                           \
     "                     cull points outside these limits (defaults: none;\n"     \
     "                     z-max <= 0, points at z >= 0 are always culled)\n"       \
-    "  --all-pairs        plain all-pairs occlusion (no depth sort; same result)\n"
+    "  --all-pairs        plain all-pairs occlusion (no depth sort; same result)\n"   \
+    "  --range-only       judge visibility over each point's Nyquist range only,\n"  \
+    "                     not the whole hologram (fewer points, same fringe)\n"
 
 /* Consume one occlusion option at argv[*i]: 1 consumed, 0 not one, -1 usage
  * error (printed). */

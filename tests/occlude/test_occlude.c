@@ -42,8 +42,10 @@ typedef struct check_counts {
 } check_counts;
 
 /* Slice, add random free points, occlude; compare with the oracle. */
+/* range_only 0: visibility is judged, and compared, over the whole hologram
+ * (the seed's rule); 1: over each point's contribution range. */
 static check_counts check_scene(const sp_mesh *m, int n, const sp_display *d,
-                                unsigned long long seed, int accelerate,
+                                unsigned long long seed, int accelerate, int range_only,
                                 const char *label)
 {
     check_counts cc = {0, 0, 0, 0, 0};
@@ -51,6 +53,7 @@ static check_counts check_scene(const sp_mesh *m, int n, const sp_display *d,
     sp_context_init(&ctx);
     sp_occlude_opts o = opts();
     o.accelerate = accelerate;
+    o.range_only = range_only;
     sp_pointset pts, out;
     sp_maskset ms;
     CHECK(sp_slice_points(&ctx, d, m, n, &o, &pts, NULL) == SP_OK);
@@ -75,7 +78,9 @@ static check_counts check_scene(const sp_mesh *m, int n, const sp_display *d,
             cc.points++;
             if (!sp_emitter_range(d, e, &lo, &hi))
                 continue;
-            for (int r = 0; v && r < v->nregions; r++) /* within the range, sorted */
+            if (!range_only)
+                sp_display_extent(d, &lo, &hi);
+            for (int r = 0; v && r < v->nregions; r++) /* within the span, sorted */
                 CHECK(v->regions[r].start >= lo && v->regions[r].end <= hi &&
                       v->regions[r].start < v->regions[r].end &&
                       (r == 0 || v->regions[r].start > v->regions[r - 1].end));
@@ -108,14 +113,16 @@ static void run_scene(const sp_mesh *m, int n, const char *label, unsigned long 
 {
     sp_display d;
     occ_display(&d, 24, 0.5);
-    for (int acc = 0; acc < 2; acc++) {
-        check_counts c = check_scene(m, n, &d, seed, acc, label);
-        CHECK_MSG(c.mismatches == 0, "%s (accelerate %d): %ld of %ld samples disagree", label,
-                  acc, c.mismatches, c.judged);
+    for (int mode = 0; mode < 4; mode++) {
+        int acc = mode & 1, range_only = mode >> 1;
+        check_counts c = check_scene(m, n, &d, seed, acc, range_only, label);
+        CHECK_MSG(c.mismatches == 0, "%s (accelerate %d, range_only %d): %ld of %ld samples disagree",
+                  label, acc, range_only, c.mismatches, c.judged);
         CHECK(c.judged > 1000);
         if (acc)
-            printf("  %-10s %5ld points, %4ld visible, %4ld dropped, %7ld samples judged\n",
-                   label, c.points, c.visible, c.dropped, c.judged);
+            printf("  %-10s %s %5ld points, %4ld visible, %4ld dropped, %7ld samples judged\n",
+                   label, range_only ? "range   " : "hologram", c.points, c.visible, c.dropped,
+                   c.judged);
     }
 }
 
@@ -323,6 +330,7 @@ TEST(own_polygons_do_not_hide)
             const sp_emitter *e = &out.lines[j].pts[i];
             double lo, hi;
             CHECK(sp_emitter_range(&d, e, &lo, &hi));
+            sp_display_extent(&d, &lo, &hi); /* visible over the whole hologram */
             CHECK(e->nregions == 1 && e->regions[0].start == lo && e->regions[0].end == hi);
         }
     /* the same points with no polygon ids are shadowed by the quad at
