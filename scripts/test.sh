@@ -11,3 +11,10 @@ cmake --build build -j "$jobs"
 cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DSP_SANITIZE=ON -DSP_WERROR=ON >/dev/null
 cmake --build build-san -j "$jobs"
 (cd build-san && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$jobs" -L quick)
+# The fast fringe backend's portable fallback (no x86 run-time dispatch) is
+# what clang builds: hold it to the reference too, where clang is installed.
+if command -v clang >/dev/null 2>&1; then
+  CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DSP_WERROR=ON >/dev/null
+  cmake --build build-clang -j "$jobs" --target test_fringe test_fringe_fast test_fringe_frame
+  (cd build-clang && ctest --output-on-failure -R '^fringe/test_fringe(_fast|_frame)?$')
+fi
