@@ -300,7 +300,12 @@ sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_poi
                         r.name, r.line);
             break;
         }
-        if ((s = tokenize(&r, buf)) || r.ntok == 0)
+        /* A UTF-8 byte-order mark (editors on some systems write one) is
+         * not part of the first field. */
+        char *text = buf;
+        if (r.line == 1 && len >= 3 && !memcmp(buf, "\xEF\xBB\xBF", 3))
+            text += 3;
+        if ((s = tokenize(&r, text)) || r.ntok == 0)
             continue;
         if (is_directive(&r)) {
             long j = 0;

@@ -144,10 +144,32 @@ TEST(unwritable_folder_writes_nothing)
     CHECK(sp_encode_write(&ctx, &d, v, NULL, ok, 1) == SP_OK);
 }
 
+/* A byte-order mark at the start of a point file is skipped; anywhere else
+ * it is still an error naming line and field. */
+TEST(byte_order_mark)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_pointset ps;
+    sp_test_write("bom.hiro", "\xEF\xBB\xBF" "0 1.5 -10 0.25 2\n1 -1 -20 0 1 0\n");
+    CHECK(sp_hiro_read(&ctx, "bom.hiro", &ps) == SP_OK);
+    CHECK(ps.nlines == 1 && ps.lines[0].count == 2);
+    if (ps.nlines == 1 && ps.lines[0].count == 2) {
+        CHECK_NEAR(ps.lines[0].pts[0].x, 1.5, 0);
+        CHECK(ps.lines[0].pts[0].nregions == -1 && ps.lines[0].pts[1].nregions == 0);
+    }
+    sp_pointset_free(&ps);
+    sp_test_write("bom2.hiro", "0 1.5 -10 0.25 2\n\xEF\xBB\xBF" "1 -1 -20 0 1 0\n");
+    CHECK(sp_hiro_read(&ctx, "bom2.hiro", &ps) == SP_ERR_PARSE);
+    CHECK_MSG(strstr(ctx.error, "bom2.hiro:2: field 1") != NULL, "%s", ctx.error);
+    sp_pointset_free(&ps);
+}
+
 int main(void)
 {
     RUN(duplicate_output_one_entry);
     RUN(plain_display_beside_npy);
     RUN(unwritable_folder_writes_nothing);
+    RUN(byte_order_mark);
     return sp_test_summary();
 }
