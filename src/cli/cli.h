@@ -45,8 +45,13 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i);
  * hold a scene's display), then validate.  Prints the error; 0 on success. */
 int sp_cli_common_finish(sp_cli_common *c);
 
-/* Help text for the common options, for each verb's --help. */
+/* Help text for the common options, for each verb's --help: all of them
+ * (verbs that compute fringes), all but --backend (verbs that use threads
+ * but no fringe backend), and only --display, --set, -q, -h (preview).  The
+ * options left out of a verb's help are still accepted, and have no effect. */
 extern const char SP_CLI_COMMON_HELP[];
+extern const char SP_CLI_COMMON_HELP_NO_BACKEND[];
+extern const char SP_CLI_COMMON_HELP_DISPLAY[];
 
 /* Print "scanplane: <ctx->error>" to stderr and return 1. */
 int sp_cli_error(const sp_context *ctx);

@@ -311,7 +311,7 @@ int sp_cmd_bench(int argc, char **argv)
     sp_cli_common_init(&c);
     for (int i = 1; i < argc; i++)
         if (sp_cli_is_help(argv[i])) {
-            printf(BENCH_HELP, SP_CLI_COMMON_HELP);
+            printf(BENCH_HELP, SP_CLI_COMMON_HELP_NO_BACKEND);
             return 0;
         }
     int rc = parse_args(&c, &o, argc, argv);

@@ -196,7 +196,7 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
            d->scanplanes, d->samples);
     printf("wrote %s\nwrote %s\nwrote %s\nwrote %s\nwrote %s\n", pts, npy, png, raw, side);
     if (have_view)
-        printf("wrote %s\n", view);
+        printf("wrote %s\nwrote %.*s.json\n", view, (int)(strlen(view) - 4), view);
     return 0;
 }
 

@@ -48,7 +48,7 @@ int sp_cmd_occlude(int argc, char **argv)
         if (r)
             continue;
         if (sp_cli_is_help(a)) {
-            printf(HELP, SP_CLI_COMMON_HELP);
+            printf(HELP, SP_CLI_COMMON_HELP_NO_BACKEND);
             return 0;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
             if (++i >= argc)
@@ -81,8 +81,9 @@ int sp_cmd_occlude(int argc, char **argv)
         return 1;
     }
     if (!all && frame >= sc.frames) {
-        sp_fail(ctx, SP_ERR_INVALID, "%s: --frame %d, but the scene has %d frame%s",
-                scene ? scene : "default scene", frame, sc.frames, sc.frames == 1 ? "" : "s");
+        sp_fail(ctx, SP_ERR_INVALID, "%s: --frame %d, but the scene has %d frame%s (0..%d)",
+                scene ? scene : "default scene", frame, sc.frames, sc.frames == 1 ? "" : "s",
+                sc.frames - 1);
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }

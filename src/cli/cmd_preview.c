@@ -18,17 +18,17 @@ static const char HELP[] =
     "above or below the scanplanes (not imaged) are drawn dim red.\n"
     "Options given here override the scene's view: mapping.\n"
     "\n"
-    "  -o, --output FILE   output PNG (default preview.png)\n"
-    "  --frame N           animation frame, 0-based (default 0); 'all' writes\n"
-    "                      every frame as OUT-000.png, OUT-001.png, ...\n"
-    "  --width W           image width in pixels (scene view or 800)\n"
-    "  --height H          image height in pixels (scene view or 600)\n"
-    "  --shading S         flat (polygon normals) or smooth (vertex normals)\n"
-    "  --wireframe         overlay the polygon edges\n"
-    "  --no-wireframe      do not overlay edges\n"
-    "  --no-volume         do not draw the usable volume\n"
-    "  --volume-depth MM   depth of the volume frame (default 60)\n"
-    "  --zoom Z            magnification (1: hologram fills 80%% of the image)\n"
+    "  -o, --output FILE  output PNG (default preview.png)\n"
+    "  --frame N          animation frame, 0-based (default 0); 'all' writes\n"
+    "                     every frame as OUT-000.png, OUT-001.png, ...\n"
+    "  --width W          image width in pixels (scene view or 800)\n"
+    "  --height H         image height in pixels (scene view or 600)\n"
+    "  --shading S        flat (polygon normals) or smooth (vertex normals)\n"
+    "  --wireframe        overlay the polygon edges\n"
+    "  --no-wireframe     do not overlay edges\n"
+    "  --no-volume        do not draw the usable volume\n"
+    "  --volume-depth MM  depth of the volume frame (default 60)\n"
+    "  --zoom Z           magnification (1: hologram fills 80%% of the image)\n"
     "%s";
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -146,7 +146,7 @@ int sp_cmd_preview(int argc, char **argv)
     preview_args a = {NULL, "preview.png", 0, -1, -1, -1, -1, -1, -1, -1};
     for (int i = 1; i < argc; i++) {
         if (sp_cli_is_help(argv[i])) {
-            printf(HELP, SP_CLI_COMMON_HELP);
+            printf(HELP, SP_CLI_COMMON_HELP_DISPLAY);
             return 0;
         }
         int r = sp_cli_common_arg(&c, argc, argv, &i);
@@ -163,6 +163,11 @@ int sp_cmd_preview(int argc, char **argv)
             return sp_cli_usage(argv[0], "unexpected argument '%s'", argv[i]);
         a.scene = argv[i];
     }
+    const char *dot = strrchr(a.output, '.'), *slash = strrchr(a.output, '/');
+    if (!dot || (slash && dot < slash) || strlen(dot) != 4 || (dot[1] | 32) != 'p' ||
+        (dot[2] | 32) != 'n' || (dot[3] | 32) != 'g')
+        return sp_cli_usage(argv[0], "output '%s' must end in .png (a PNG is written)",
+                            a.output);
     sp_context *ctx = &c.ctx;
     sp_scene sc;
     sp_status s = a.scene ? sp_scene_load(ctx, a.scene, &sc) : sp_scene_default(ctx, &sc);

@@ -202,6 +202,14 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
     }
     if (!ra->outdir)
         return sp_cli_usage(argv[0], "an output directory is needed (-o OUTDIR)");
+    /* Check --formats now, before any folder or file is made. */
+    char list[256];
+    if (strlen(ra->formats) >= sizeof list)
+        return sp_cli_usage(argv[0], "--formats: list too long (npy, png, raw)");
+    snprintf(list, sizeof list, "%s", ra->formats);
+    for (char *tok = strtok(list, ","); tok; tok = strtok(NULL, ","))
+        if (strcmp(tok, "npy") && strcmp(tok, "png") && strcmp(tok, "raw"))
+            return sp_cli_usage(argv[0], "--formats: unknown format '%s' (npy, png, raw)", tok);
     return 0;
 }
 
@@ -227,8 +235,9 @@ int sp_cmd_render(int argc, char **argv)
     }
     sc.display = c.display; /* the preview sees the same display */
     if (parse_frames(ra.frames, sc.frames, &f0, &f1)) {
+        int nframes = sc.frames; /* sp_scene_free clears it */
         sp_scene_free(&sc);
-        return sp_cli_usage(argv[0], "--frames expects all, N or A-B within 0..%d", sc.frames - 1);
+        return sp_cli_usage(argv[0], "--frames expects all, N or A-B within 0..%d", nframes - 1);
     }
     if (sp_cli_mkdirs(ra.outdir)) {
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output directory", ra.outdir);
@@ -251,7 +260,8 @@ int sp_cmd_render(int argc, char **argv)
     if (!rc) {
         sp_progress(ctx, "render", 1.0);
         if (!ctx->quiet)
-            fprintf(stderr, "rendered frames %d..%d into %s/\n", f0, f1, ra.outdir);
+            fprintf(stderr, "rendered frames %d..%d into %s%s\n", f0, f1, ra.outdir,
+                    ra.outdir[0] && ra.outdir[strlen(ra.outdir) - 1] == '/' ? "" : "/");
     }
     free(fr);
     sp_scene_free(&sc);

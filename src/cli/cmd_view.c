@@ -146,7 +146,7 @@ static int parse_args(sp_cli_common *c, view_args *v, int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
         if (sp_cli_is_help(argv[i])) {
-            printf(HELP, SP_CLI_COMMON_HELP);
+            printf(HELP, SP_CLI_COMMON_HELP_NO_BACKEND);
             return 0;
         }
         int r = sp_cli_common_arg(c, argc, argv, &i);
@@ -198,9 +198,12 @@ static int run_single(sp_cli_common *c, view_args *v, const float *frame)
     if (!v->nout)
         v->out[v->nout++] = "view.png";
     int rc = 0;
-    for (int k = 0; !rc && k < v->nout; k++)
+    for (int k = 0; !rc && k < v->nout; k++) {
         if (sp_view_write(ctx, &c->display, &im, v->out[k], 0, v->gamma, v->fringe))
             rc = sp_cli_error(ctx);
+        else if (!ctx->quiet)
+            fprintf(stderr, "wrote %s\n", v->out[k]);
+    }
     sp_view_image_free(&im);
     return rc;
 }

@@ -12,16 +12,22 @@
 #include <time.h>
 #include <unistd.h>
 
-const char SP_CLI_COMMON_HELP[] =
-    "  --display FILE     display configuration (YAML/JSON with a display: mapping)\n"
-    "  --set KEY=VALUE    override one display key (repeatable), e.g.\n"
+#define HELP_DISPLAY                                                                \
+    "  --display FILE     display configuration (YAML/JSON with a display: mapping)\n" \
+    "  --set KEY=VALUE    override one display key (repeatable), e.g.\n"              \
     "                     --set samples=8192 --set preset=mark2\n"
-    "  --threads N        worker threads (default: all cores)\n"
-    "  --backend B        fringe backend: fast (default) or reference\n"
-    "  -q, --quiet        no progress line, no warnings\n"
-    "  -h, --help         this help\n";
+#define HELP_THREADS "  --threads N        worker threads (default: all cores)\n"
+#define HELP_BACKEND "  --backend B        fringe backend: fast (default) or reference\n"
+#define HELP_TAIL                                                                   \
+    "  -q, --quiet        no progress line, no warnings\n"                             \
+    "  -h, --help         this help\n"
 
-/* A single progress line, rewritten in place, at most ~10 times a second. */
+const char SP_CLI_COMMON_HELP[] = HELP_DISPLAY HELP_THREADS HELP_BACKEND HELP_TAIL;
+const char SP_CLI_COMMON_HELP_NO_BACKEND[] = HELP_DISPLAY HELP_THREADS HELP_TAIL;
+const char SP_CLI_COMMON_HELP_DISPLAY[] = HELP_DISPLAY HELP_TAIL;
+
+/* A single progress line, rewritten in place, at most ~10 times a second,
+ * and erased when its stage is done. */
 typedef struct {
     double last;
 } progress_state;
@@ -40,9 +46,10 @@ static void progress_stderr(void *user, const char *stage, double f)
     if (f < 1.0 && t - p->last < 0.1)
         return;
     p->last = t;
-    fprintf(stderr, "\r%-12s %5.1f%%", stage, 100.0 * (f < 0 ? 0 : f > 1 ? 1 : f));
-    if (f >= 1.0)
-        fputc('\n', stderr);
+    if (f >= 1.0) /* done: clear the line, so the next stage or message starts clean */
+        fprintf(stderr, "\r%-20s\r", "");
+    else
+        fprintf(stderr, "\r%-12s %5.1f%%", stage, 100.0 * (f < 0 ? 0 : f));
     fflush(stderr);
 }
 
@@ -81,7 +88,7 @@ int sp_cli_error(const sp_context *ctx)
 static int need_value(int argc, char **argv, int i)
 {
     if (i + 1 >= argc) {
-        fprintf(stderr, "scanplane %s: option %s needs a value\n", argv[0], argv[i]);
+        sp_cli_usage(argv[0], "option %s needs a value", argv[i]);
         return 0;
     }
     return 1;
@@ -104,8 +111,7 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
         c->display_file = v;
     } else if (!strcmp(a, "--set")) {
         if (!strchr(v, '=') || c->nsets >= 64) {
-            fprintf(stderr, "scanplane %s: --set expects KEY=VALUE, got '%s'\n",
-                    argv[0], v);
+            sp_cli_usage(argv[0], "--set expects KEY=VALUE, got '%s'", v);
             return -1;
         }
         c->sets[c->nsets++] = v;
@@ -113,8 +119,7 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
         char *end;
         long n = strtol(v, &end, 10);
         if (*end || n < 1 || n > 1024) {
-            fprintf(stderr, "scanplane %s: --threads expects 1..1024, got '%s'\n",
-                    argv[0], v);
+            sp_cli_usage(argv[0], "--threads expects 1..1024, got '%s'", v);
             return -1;
         }
         c->ctx.threads = (int)n;
@@ -124,8 +129,7 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
         else if (!strcmp(v, "reference"))
             c->ctx.backend = SP_BACKEND_REFERENCE;
         else {
-            fprintf(stderr, "scanplane %s: --backend expects fast or reference, got '%s'\n",
-                    argv[0], v);
+            sp_cli_usage(argv[0], "--backend expects fast or reference, got '%s'", v);
             return -1;
         }
     }
@@ -137,14 +141,20 @@ int sp_cli_common_finish(sp_cli_common *c)
     sp_context *ctx = &c->ctx;
     if (c->display_file && sp_display_load(ctx, &c->display, c->display_file))
         return sp_cli_error(ctx);
-    for (int k = 0; k < c->nsets; k++) {
+    /* Two passes: --set preset=P first, then the other keys, so a preset
+     * never undoes a key set beside it (as in a file, where the preset is
+     * applied before the other keys whatever their order). */
+    for (int k = 0; k < 2 * c->nsets; k++) {
         char key[128];
-        const char *eq = strchr(c->sets[k], '=');
-        size_t n = (size_t)(eq - c->sets[k]);
+        const char *kv = c->sets[k % c->nsets];
+        const char *eq = strchr(kv, '=');
+        size_t n = (size_t)(eq - kv);
         if (n >= sizeof key)
             n = sizeof key - 1;
-        memcpy(key, c->sets[k], n);
+        memcpy(key, kv, n);
         key[n] = '\0';
+        if ((k < c->nsets) != !strcmp(key, "preset"))
+            continue;
         if (sp_display_set(ctx, &c->display, key, eq + 1)) {
             char msg[SP_ERROR_MAX];
             snprintf(msg, sizeof msg, "%s", ctx->error);
