@@ -190,4 +190,27 @@ static inline int occ_blocked(const occ_seg *s, int n, double px, double pz, dou
     return 0;
 }
 
+/* --- comparing outputs ----------------------------------------------- */
+
+/* 1 when x lies in one of e's visible regions; *dist = distance from x to
+ * the nearest region end (HUGE_VAL when there is none). */
+static inline int occ_in_regions(const sp_emitter *e, double x, double *dist)
+{
+    int in = 0;
+    *dist = HUGE_VAL;
+    for (int r = 0; r < e->nregions; r++) {
+        if (x >= e->regions[r].start && x <= e->regions[r].end)
+            in = 1;
+        *dist = fmin(*dist, fmin(fabs(x - e->regions[r].start), fabs(x - e->regions[r].end)));
+    }
+    return in;
+}
+
+/* The same edge point (position and parent polygons). */
+static inline int occ_same_point(const sp_emitter *a, const sp_emitter *b)
+{
+    return a->x == b->x && a->z == b->z && a->polygon[0] == b->polygon[0] &&
+           a->polygon[1] == b->polygon[1];
+}
+
 #endif

@@ -19,24 +19,6 @@ static sp_occlude_opts opts(void)
     return o;
 }
 
-static int in_regions(const sp_emitter *e, double x, double *dist)
-{
-    int in = 0;
-    *dist = HUGE_VAL;
-    for (int r = 0; r < e->nregions; r++) {
-        if (x >= e->regions[r].start && x <= e->regions[r].end)
-            in = 1;
-        *dist = fmin(*dist, fmin(fabs(x - e->regions[r].start), fabs(x - e->regions[r].end)));
-    }
-    return in;
-}
-
-static int same_point(const sp_emitter *a, const sp_emitter *b)
-{
-    return a->x == b->x && a->z == b->z && a->polygon[0] == b->polygon[0] &&
-           a->polygon[1] == b->polygon[1];
-}
-
 typedef struct check_counts {
     long judged, mismatches, points, dropped, visible;
 } check_counts;
@@ -73,7 +55,7 @@ static check_counts check_scene(const sp_mesh *m, int n, const sp_display *d,
         int oi = 0;
         for (int i = 0; i < in->count; i++) {
             const sp_emitter *e = &in->pts[i];
-            const sp_emitter *v = oi < ol->count && same_point(e, &ol->pts[oi]) ? &ol->pts[oi++] : NULL;
+            const sp_emitter *v = oi < ol->count && occ_same_point(e, &ol->pts[oi]) ? &ol->pts[oi++] : NULL;
             double lo, hi;
             cc.points++;
             if (!sp_emitter_range(d, e, &lo, &hi))
@@ -88,7 +70,7 @@ static check_counts check_scene(const sp_mesh *m, int n, const sp_display *d,
             cc.visible += v != NULL;
             for (int s = 0; s < 64; s++) {
                 double x = lo + (hi - lo) * sp_test_rand(&seed), dist = HUGE_VAL;
-                int lib = v ? in_regions(v, x, &dist) : 0;
+                int lib = v ? occ_in_regions(v, x, &dist) : 0;
                 if (dist < CMP_TOL)
                     continue;
                 int bf = !occ_blocked(seg, ns, e->x, e->z, x, e->polygon[0], e->polygon[1]);

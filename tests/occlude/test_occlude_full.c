@@ -14,24 +14,6 @@
 #define CMP_TOL 1e-5 /* mm */
 #define MAXSEG 8192
 
-static int in_regions(const sp_emitter *e, double x, double *dist)
-{
-    int in = 0;
-    *dist = HUGE_VAL;
-    for (int r = 0; r < e->nregions; r++) {
-        if (x >= e->regions[r].start && x <= e->regions[r].end)
-            in = 1;
-        *dist = fmin(*dist, fmin(fabs(x - e->regions[r].start), fabs(x - e->regions[r].end)));
-    }
-    return in;
-}
-
-static int same_point(const sp_emitter *a, const sp_emitter *b)
-{
-    return a->x == b->x && a->z == b->z && a->polygon[0] == b->polygon[0] &&
-           a->polygon[1] == b->polygon[1];
-}
-
 TEST(bunny_matches_brute_force)
 {
     char path[4096];
@@ -71,14 +53,14 @@ TEST(bunny_matches_brute_force)
         for (int i = 0; i < in->count; i++) {
             const sp_emitter *e = &in->pts[i];
             const sp_emitter *v =
-                oi < ol->count && same_point(e, &ol->pts[oi]) ? &ol->pts[oi++] : NULL;
+                oi < ol->count && occ_same_point(e, &ol->pts[oi]) ? &ol->pts[oi++] : NULL;
             if (i % 4)
                 continue; /* a quarter of the points keeps the tier short */
             visible += v != NULL;
             dropped += v == NULL;
             for (int s = 0; s < 32; s++) {
                 double x = h0 + (h1 - h0) * sp_test_rand(&seed), dist = HUGE_VAL;
-                int lib = v ? in_regions(v, x, &dist) : 0;
+                int lib = v ? occ_in_regions(v, x, &dist) : 0;
                 if (dist < CMP_TOL)
                     continue;
                 int bf = !occ_blocked(seg, ns, e->x, e->z, x, e->polygon[0], e->polygon[1]);
