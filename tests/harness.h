@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 static int sp_test_failures;
 static int sp_test_checks;
@@ -87,6 +88,40 @@ static inline const char *sp_test_write(const char *path, const char *text)
         fclose(f);
     }
     return path;
+}
+
+/* The scanplane program under test (CTest sets SP_CLI). */
+static inline const char *sp_test_cli(void)
+{
+    const char *p = getenv("SP_CLI");
+    return p ? p : "./scanplane";
+}
+
+/* Run "scanplane ARGS" with stdout and stderr into `out`; its exit status
+ * (-1 if it did not exit normally). */
+#define SP_TEST_RUN(args, out) sp_test_run_((args), (out))
+static inline int sp_test_run_(const char *args, const char *out)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "'%s' %s > '%s' 2>&1", sp_test_cli(), args, out);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The first 64 KiB of a file as a NUL-terminated string (malloc'd; NULL if
+ * it cannot be read). */
+static inline char *sp_test_slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    char *s = calloc(1, 1 << 16);
+    if (s && fread(s, 1, (1 << 16) - 1, f) == 0 && ferror(f)) {
+        free(s);
+        s = NULL;
+    }
+    fclose(f);
+    return s;
 }
 
 /* Deterministic random numbers for tests (xorshift64*). */

@@ -9,20 +9,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-static const char *cli(void)
-{
-    const char *p = getenv("SP_CLI");
-    return p ? p : "./scanplane";
-}
-
-/* Run "scanplane ARGS" with stdout+stderr into cli_out.txt; exit status. */
-static int run(const char *args)
-{
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "'%s' %s > cli_io_out.txt 2>&1", cli(), args);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+#define run(args) SP_TEST_RUN(args, "cli_io_out.txt")
+#define cli() sp_test_cli()
 
 /* 1 when the last run's output contains s. */
 static int output_has(const char *s)

@@ -13,20 +13,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-static const char *cli(void)
-{
-    const char *p = getenv("SP_CLI");
-    return p ? p : "./scanplane";
-}
-
-/* Run "scanplane ARGS" with stdout+stderr into cli_rv_out.txt; exit status. */
-static int run(const char *args)
-{
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "'%s' %s > cli_rv_out.txt 2>&1", cli(), args);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+#define run(args) SP_TEST_RUN(args, "cli_rv_out.txt")
+#define cli() sp_test_cli()
 
 static const char *output(void)
 {

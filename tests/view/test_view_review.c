@@ -85,18 +85,6 @@ TEST(distant_eye)
     free(f);
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *s = calloc(1, 1 << 16);
-    if (s)
-        fread(s, 1, (1 << 16) - 1, f);
-    fclose(f);
-    return s;
-}
-
 TEST(cli_eye_z_and_plain_display)
 {
     const char *cli = getenv("SP_CLI");
@@ -132,7 +120,7 @@ TEST(cli_eye_z_and_plain_display)
              dir);
     CHECK(system(cmd) == 0);
     snprintf(path, sizeof path, "%s/v.json", dir);
-    char *s = slurp(path);
+    char *s = sp_test_slurp(path);
     CHECK_MSG(s && strstr(s, "\"wavelength_nm\": 532,"), "view.json: %s", s ? s : "(none)");
     free(s);
     /* an eye at or behind the hologram is refused, nothing written */
@@ -163,7 +151,7 @@ TEST(cli_eye_z_and_plain_display)
              dir);
     CHECK(system(cmd) == 0);
     snprintf(path, sizeof path, "%s/one_000.json", dir);
-    s = slurp(path);
+    s = sp_test_slurp(path);
     const char *ex = s ? strstr(s, "\"eye_x_mm\": ") : NULL;
     CHECK_MSG(ex && fabs(strtod(ex + 12, NULL)) < 1e-9, "%s", s ? s : "(none)");
     free(s);
@@ -172,7 +160,7 @@ TEST(cli_eye_z_and_plain_display)
              dir);
     CHECK(system(cmd) == 0);
     snprintf(path, sizeof path, "%s/ok.json", dir);
-    s = slurp(path);
+    s = sp_test_slurp(path);
     CHECK(s && strstr(s, "\"eye_z_mm\": 450,"));
     free(s);
 }

@@ -19,18 +19,6 @@ static void setup_dir(void)
     CHECK(system(cmd) == 0);
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *s = calloc(1, 1 << 16);
-    if (s)
-        fread(s, 1, (1 << 16) - 1, f);
-    fclose(f);
-    return s;
-}
-
 static void small(sp_display *d, float **frame)
 {
     sp_display_default(d);
@@ -64,7 +52,7 @@ TEST(npy_json_png)
     if (back && r == im.rows && c == im.cols)
         CHECK(memcmp(back, im.data, sizeof(float) * (size_t)r * c) == 0);
     free(back);
-    char *js = slurp(json);
+    char *js = sp_test_slurp(json);
     CHECK(js != NULL);
     const char *keys[] = {"\"x_min_mm\"", "\"x_max_mm\"", "\"focus_mm\": -30", "\"eye_x_mm\": 5",
                           "\"eye_z_mm\": 600", "\"pupil_mm\": 3", "\"wavelength_nm\""};
@@ -177,7 +165,7 @@ TEST(cli_view)
              cli, fr, dir, dir);
     CHECK(system(cmd) == 0);
     snprintf(js, sizeof js, "%s/c.json", dir);
-    char *s = slurp(js);
+    char *s = sp_test_slurp(js);
     CHECK(s && strstr(s, "\"eye_z_mm\": 500") && strstr(s, "\"pupil_mm\": 2"));
     free(s);
     snprintf(cmd, sizeof cmd, "'%s' view '%s' --sweep 2 -q -o '%s/sw.gif'", cli, fr, dir);
@@ -225,7 +213,7 @@ TEST(cli_fringe_then_view)
     float *v = NULL;
     int r = 0, c = 0;
     CHECK(sp_npy_read_f32(&ctx, npy, &v, &r, &c) == SP_OK);
-    char *s = slurp(js);
+    char *s = sp_test_slurp(js);
     double x0 = json_number(s, "\"x_min_mm\": "), x1 = json_number(s, "\"x_max_mm\": ");
     free(s);
     if (v && r == 3 && c > 2 && x1 > x0) {
@@ -279,7 +267,7 @@ TEST(cli_linear_amplitude)
         snprintf(npy, sizeof npy, "%s/lin%d.npy", dir, t);
         snprintf(js, sizeof js, "%s/lin%d.json", dir, t);
         sp_view_image im = {0};
-        char *s = slurp(js);
+        char *s = sp_test_slurp(js);
         im.x_min_mm = json_number(s, "\"x_min_mm\": ");
         im.x_max_mm = json_number(s, "\"x_max_mm\": ");
         free(s);
