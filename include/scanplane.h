@@ -233,15 +233,31 @@ typedef void (*sp_amp_fill_fn)(const sp_emitter *e, const void *params,
 typedef enum sp_amp_kind {
     SP_AMP_CONSTANT = 0, /* e->amplitude everywhere                           */
     SP_AMP_LINEAR,       /* e->amplitude at x_lo, amp.a_end at x_hi, linear    */
-    SP_AMP_CUSTOM        /* amp.fill(e, amp.params, ...)                       */
+    SP_AMP_CUSTOM,       /* amp.fill(e, amp.params, ...)                       */
+    SP_AMP_KNOTS         /* amp.knots[0..nknots-1] (nknots >= 2) at evenly
+                            spaced x across the contribution range, knot 0 at
+                            x_lo and the last at x_hi, interpolated between
+                            them (docs/fringe.md); e->amplitude is ignored    */
 } sp_amp_kind;
 
 typedef struct sp_amplitude {
     sp_amp_kind kind;
+    int nknots;          /* SP_AMP_KNOTS only */
     double a_end;        /* SP_AMP_LINEAR only */
     sp_amp_fill_fn fill; /* SP_AMP_CUSTOM only */
     const void *params;  /* SP_AMP_CUSTOM only; not owned */
+    const double *knots; /* SP_AMP_KNOTS only; in a point set, owned by its
+                            line's arena (sp_pointset_add copies them)     */
 } sp_amplitude;
+
+/* What kind of source an emitter is. */
+typedef enum sp_emitter_kind {
+    SP_EMIT_POINT = 0,   /* a point source at (x, z)                          */
+    SP_EMIT_FACET        /* a uniformly radiating straight facet from end 1
+                            (x, z) to end 2 (x2, z2), total amplitude
+                            `amplitude`, with a linear phase `tilt` along it
+                            (docs/facet.md)                                   */
+} sp_emitter_kind;
 
 /*
  * A point source in one scanplane.  Its contribution range is its Nyquist
@@ -255,17 +271,30 @@ struct sp_emitter {
     sp_amplitude amp;
     int nregions;      /* -1: visible over the whole line; 0: nowhere   */
     sp_extent *regions;/* nregions visible intervals (hologram x, mm),
-                          sorted and disjoint; owned by the point set     */
+                          sorted and disjoint; in a point set, owned by
+                          its line's arena                                */
     int polygon[2];    /* parent polygon ids (scene-global), -1 if none  */
     int object;        /* parent object index, -1 if none                */
-    double nx, nz;     /* optional unit normal in the scanplane; 0 0 none */
+    double y;          /* the scanplane's y (mm), for 3-D shading and
+                          lights; 0 when unknown                          */
+    double nx, ny, nz; /* optional 3-D unit surface normal; 0 0 0: none  */
+    sp_emitter_kind kind;
+    double x2, z2;     /* SP_EMIT_FACET: the second end, mm              */
+    double tilt;       /* SP_EMIT_FACET: phase added linearly along the
+                          facet, 0 at end 1 and tilt (rad) at end 2       */
 };
+
+/* Storage for the regions and knots of one line's emitters: a chain of
+ * blocks, so that pointers into it stay valid as it grows (pointset.c). */
+typedef struct sp_arena_block sp_arena_block;
 
 /* The emitters of one scanplane. */
 typedef struct sp_line {
     int count, cap;
     sp_emitter *pts;
+    sp_arena_block *arena; /* owned; NULL until something is stored       */
 } sp_line;
+
 
 /* Emitters of all scanplanes: lines[j] is scanplane j (row j). */
 typedef struct sp_pointset {
@@ -278,9 +307,13 @@ sp_status sp_pointset_init(sp_pointset *ps, int nlines);
 void sp_pointset_free(sp_pointset *ps);
 /* Grow to at least nlines lines (new ones empty). */
 sp_status sp_pointset_reserve_lines(sp_pointset *ps, int nlines);
-/* Append a copy of *e to line j; e->nregions regions are copied from
- * e->regions (the caller keeps its own array). */
+/* Append a copy of *e to line j; e->nregions regions (and, for
+ * SP_AMP_KNOTS, e->amp.nknots knots) are copied into the line's arena (the
+ * caller keeps its own arrays). */
 sp_status sp_pointset_add(sp_pointset *ps, int j, const sp_emitter *e);
+/* Copy n bytes (8-byte aligned) into line j's arena; NULL when out of
+ * memory.  The copy lives until sp_pointset_free. */
+void *sp_pointset_store(sp_pointset *ps, int j, const void *src, size_t n);
 /* A constant-amplitude emitter visible over the whole line. */
 sp_emitter sp_emitter_make(double x, double z, double amplitude, double phase);
 /* Total number of emitters. */

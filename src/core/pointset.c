@@ -1,6 +1,10 @@
 /*
- * pointset.c -- emitters grouped by scanplane.  Each emitter's regions array
- * is owned by the point set and freed with it.
+ * pointset.c -- emitters grouped by scanplane.  The variable-length parts of
+ * each emitter (visible regions, amplitude knots) are copied into an arena
+ * owned by its line: a chain of blocks of at least ARENA_BLOCK bytes, bump
+ * allocated, freed all at once with the point set.  Nothing is freed one
+ * emitter at a time, so a million points cost a few hundred allocations,
+ * and pointers into the arena stay valid while the line grows.
  */
 #include "scanplane.h"
 
@@ -29,14 +33,63 @@ sp_status sp_pointset_reserve_lines(sp_pointset *ps, int nlines)
     return SP_OK;
 }
 
+struct sp_arena_block {
+    sp_arena_block *next;
+    size_t used, size; /* bytes of data[] */
+    _Alignas(8) unsigned char data[];
+};
+
+enum { ARENA_BLOCK = 64 * 1024 };
+
+static void arena_free(sp_arena_block *b)
+{
+    while (b) {
+        sp_arena_block *next = b->next;
+        free(b);
+        b = next;
+    }
+}
+
+/* n bytes, 8-byte aligned, from the line's arena (a new block when the
+ * current one is full). */
+static void *arena_alloc(sp_line *l, size_t n)
+{
+    n = (n + 7) & ~(size_t)7;
+    sp_arena_block *b = l->arena;
+    if (!b || b->size - b->used < n) {
+        size_t size = n > ARENA_BLOCK ? n : ARENA_BLOCK;
+        if (size > ((size_t)1 << 40))
+            return NULL;
+        sp_arena_block *nb = malloc(sizeof *nb + size);
+        if (!nb)
+            return NULL;
+        nb->used = 0;
+        nb->size = size;
+        nb->next = b;
+        l->arena = b = nb;
+    }
+    void *p = b->data + b->used;
+    b->used += n;
+    return p;
+}
+
+void *sp_pointset_store(sp_pointset *ps, int j, const void *src, size_t n)
+{
+    if (j < 0 || j >= ps->nlines)
+        return NULL;
+    void *p = arena_alloc(&ps->lines[j], n ? n : 1);
+    if (p && n)
+        memcpy(p, src, n);
+    return p;
+}
+
 void sp_pointset_free(sp_pointset *ps)
 {
     if (!ps)
         return;
     for (int j = 0; j < ps->nlines; j++) {
         sp_line *l = &ps->lines[j];
-        for (int i = 0; i < l->count; i++)
-            free(l->pts[i].regions);
+        arena_free(l->arena);
         free(l->pts);
     }
     free(ps->lines);
@@ -63,10 +116,18 @@ sp_status sp_pointset_add(sp_pointset *ps, int j, const sp_emitter *e)
     sp_emitter copy = *e;
     copy.regions = NULL;
     if (e->nregions > 0) {
-        copy.regions = malloc((size_t)e->nregions * sizeof *copy.regions);
+        copy.regions = sp_pointset_store(ps, j, e->regions,
+                                         (size_t)e->nregions * sizeof *copy.regions);
         if (!copy.regions)
             return SP_ERR_NOMEM;
-        memcpy(copy.regions, e->regions, (size_t)e->nregions * sizeof *copy.regions);
+    }
+    if (e->amp.kind == SP_AMP_KNOTS) {
+        if (e->amp.nknots < 2 || !e->amp.knots)
+            return SP_ERR_INVALID;
+        copy.amp.knots = sp_pointset_store(ps, j, e->amp.knots,
+                                           (size_t)e->amp.nknots * sizeof *e->amp.knots);
+        if (!copy.amp.knots)
+            return SP_ERR_NOMEM;
     }
     l->pts[l->count++] = copy;
     return SP_OK;

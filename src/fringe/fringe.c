@@ -261,6 +261,10 @@ sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
                            "%semitter %d at (x, z) = (%g, %g) mm: too far from the "
                            "hologram (k (|x| + |z|) > %g rad cannot be computed "
                            "accurately)", where, i, e->x, e->z, MAX_PHASE);
+        if (e->kind != SP_EMIT_POINT)
+            return sp_fail(ctx, SP_ERR_UNSUPPORTED,
+                           "%semitter %d: only point sources are summed here (kind %d)",
+                           where, i, (int)e->kind);
         if (e->amp.kind == SP_AMP_CUSTOM && !e->amp.fill)
             return sp_fail(ctx, SP_ERR_INVALID,
                            "%semitter %d: custom amplitude without a fill function", where, i);
@@ -425,7 +429,7 @@ static sp_status check_frame(sp_context *ctx, const sp_display *d,
 static void frame_row(const fr_setup *s, const sp_pointset *ps, int j,
                       sp_backend backend, fr_work *w, float *row)
 {
-    static const sp_line empty = {0, 0, NULL};
+    static const sp_line empty = {0, 0, NULL, NULL};
     const sp_line *line = j < ps->nlines ? &ps->lines[j] : &empty;
     accumulate_line(s, line, backend, w);
     for (size_t i = 0; i < (size_t)s->samples; i++) {

@@ -88,12 +88,10 @@ sp_status sp_occlude_cull(sp_context *ctx, const sp_display *d,
         sp_line *l = &ps->lines[j];
         int w = 0;
         for (int i = 0; i < l->count; i++) {
-            if (usable(d, o, &l->pts[i])) {
+            if (usable(d, o, &l->pts[i]))
                 l->pts[w++] = l->pts[i];
-            } else {
-                free(l->pts[i].regions);
-                culled++;
-            }
+            else
+                culled++; /* its regions stay in the line's arena */
         }
         l->count = w;
     }

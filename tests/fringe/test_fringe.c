@@ -18,7 +18,7 @@ static const double TOL[2] = {1e-9, 2e-4};
 
 static sp_line one_point_line(sp_emitter *e)
 {
-    sp_line l = {1, 1, e};
+    sp_line l = {1, 1, e, NULL};
     return l;
 }
 

@@ -165,7 +165,7 @@ TEST(bad_emitters_are_rejected)
     sp_pointset_free(&ps);
     d.samples = 0;
     double line[8];
-    sp_line empty = {0, 0, NULL};
+    sp_line empty = {0, 0, NULL, NULL};
     CHECK(sp_fringe_line(&ctx, &d, &empty, SP_BACKEND_FAST, line) == SP_ERR_INVALID);
 }
 
