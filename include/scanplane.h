@@ -62,21 +62,64 @@ typedef void (*sp_progress_fn)(void *user, const char *stage, double fraction);
 
 #define SP_ERROR_MAX 1024
 
+typedef struct sp_context sp_context;
+
+/*
+ * Limits on untrusted input (docs/robustness.md).  Model files and YAML/JSON
+ * files are parsed by third-party libraries in a guarded child process
+ * (src/core/guard.h) under the CPU and memory limits below; our own readers
+ * enforce the size limits.  A field <= 0 means its default.  Set from the
+ * command line with --limit KEY=VALUE (the keys are the field names).
+ */
+typedef struct sp_limits {
+    double model_cpu_s;     /* CPU seconds to import one model file (30)       */
+    double model_memory_mb; /* MiB one model import may allocate (4096)        */
+    double yaml_cpu_s;      /* CPU seconds to parse one YAML/JSON file (10)    */
+    double yaml_memory_mb;  /* MiB one YAML/JSON parse may allocate (1024)     */
+    double yaml_file_mb;    /* largest YAML/JSON file, MiB (64)                */
+    double point_line_mb;   /* longest point-file line, MiB (64: about 1.3e6
+                               regions written at full precision)          */
+    double point_count;     /* most points in one point file (2e7, ~3.4 GB) */
+} sp_limits;
+
+/* The defaults above. */
+void sp_limits_default(sp_limits *l);
+/* One limit from text ("model_cpu_s", "30"); SP_ERR_INVALID naming the key
+ * (and suggesting the right spelling) for an unknown key or a value that is
+ * not a positive number. */
+sp_status sp_limits_set(sp_context *ctx, sp_limits *l, const char *key, const char *value);
+/* The value in force for one field (its default when the field is <= 0). */
+double sp_limit(const sp_limits *l, const double *field);
+
+struct sp_guard; /* a kept worker process (src/core/guard.c) */
+
 /*
  * The context: options and the last error.  No global mutable state exists;
  * pass one context per thread of control.  Library code never writes the
  * error from inside a parallel region (errors are gathered and set after).
  */
-typedef struct sp_context {
+struct sp_context {
     int threads;              /* 0: all cores                          */
     sp_backend backend;
     int quiet;                /* nonzero: no progress, no warnings      */
     sp_progress_fn progress;  /* may be NULL                            */
     void *progress_user;
     char error[SP_ERROR_MAX]; /* last error message, "" if none         */
-} sp_context;
+    sp_limits limits;         /* untrusted-input limits (defaults set by
+                                 sp_context_init)                       */
+    struct sp_guard *guard;   /* NULL: each guarded call forks its own
+                                 worker; else a kept one (sp_guard_keep) */
+};
 
 void sp_context_init(sp_context *ctx);
+
+/* Keep one guarded worker process for ctx's guarded calls (model imports,
+ * YAML parses) instead of forking one per call: for programs that load many
+ * files (a fuzzer).  A crashed worker is replaced on the next call.
+ * sp_guard_release ends it (safe when none is kept).  Not for concurrent use
+ * from several threads. */
+sp_status sp_guard_keep(sp_context *ctx);
+void sp_guard_release(sp_context *ctx);
 
 /* Record a formatted message in ctx->error and return s (so that callers can
  * write `return sp_fail(ctx, SP_ERR_PARSE, "%s:%d: ...", ...)`). */

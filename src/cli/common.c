@@ -19,6 +19,9 @@
 #define HELP_THREADS "  --threads N        worker threads (default: all cores)\n"
 #define HELP_BACKEND "  --backend B        fringe backend: fast (default) or reference\n"
 #define HELP_TAIL                                                                   \
+    "  --limit KEY=VALUE  a limit on untrusted input (repeatable): model_cpu_s,\n"      \
+    "                     model_memory_mb, yaml_cpu_s, yaml_memory_mb, yaml_file_mb,\n" \
+    "                     point_line_mb, point_count (docs/robustness.md)\n"         \
     "  -q, --quiet        no progress line, no warnings\n"                             \
     "  -h, --help         this help\n"
 
@@ -102,13 +105,27 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
         return 1;
     }
     if (strcmp(a, "--display") && strcmp(a, "--set") && strcmp(a, "--threads") &&
-        strcmp(a, "--backend"))
+        strcmp(a, "--backend") && strcmp(a, "--limit"))
         return 0;
     if (!need_value(argc, argv, *i))
         return -1;
     const char *v = argv[++*i];
     if (!strcmp(a, "--display")) {
         c->display_file = v;
+    } else if (!strcmp(a, "--limit")) {
+        char key[64];
+        const char *eq = strchr(v, '=');
+        size_t n = eq ? (size_t)(eq - v) : 0;
+        if (!eq || n >= sizeof key) {
+            sp_cli_usage(argv[0], "--limit expects KEY=VALUE, got '%s'", v);
+            return -1;
+        }
+        memcpy(key, v, n);
+        key[n] = '\0';
+        if (sp_limits_set(&c->ctx, &c->ctx.limits, key, eq + 1)) {
+            sp_cli_usage(argv[0], "--limit: %s", c->ctx.error);
+            return -1;
+        }
     } else if (!strcmp(a, "--set")) {
         if (!strchr(v, '=') || c->nsets >= 64) {
             sp_cli_usage(argv[0], "--set expects KEY=VALUE, got '%s'", v);

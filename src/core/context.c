@@ -26,6 +26,7 @@ void sp_context_init(sp_context *ctx)
 {
     memset(ctx, 0, sizeof *ctx);
     ctx->backend = SP_BACKEND_FAST;
+    sp_limits_default(&ctx->limits);
 }
 
 sp_status sp_fail(sp_context *ctx, sp_status s, const char *fmt, ...)

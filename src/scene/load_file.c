@@ -1,5 +1,6 @@
 /*
- * load_file.c -- model files through Assimp's C API.
+ * load_file.c -- model files through Assimp, behind the guard
+ * (sp_model_import, model_import.h: never call Assimp directly).
  *
  * Imported with aiProcess_JoinIdenticalVertices (shared vertices, so that
  * faces know their neighbours) and aiProcess_PreTransformVertices (node
@@ -10,11 +11,10 @@
  * a triangle (STL, and many OBJ/PLY exports), coplanar neighbours are
  * merged back into convex polygons.
  */
+#include "scene/model_import.h"
 #include "scene/scene_internal.h"
 
-#include <assimp/cimport.h>
 #include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -27,41 +27,29 @@ typedef struct {
     int all_triangles;
 } load_stats;
 
-static sp_status append_mesh(sp_context *ctx, const char *path,
-                             const struct aiMesh *am, sp_mesh_builder *b,
-                             load_stats *st)
+static sp_status append_mesh(sp_context *ctx, const char *path, const sp_import_mesh *am,
+                             sp_mesh_builder *b, load_stats *st)
 {
     int base = b->m.nverts;
     sp_status s = SP_OK;
-    for (unsigned v = 0; v < am->mNumVertices && !s; v++) {
-        struct aiVector3D p = am->mVertices[v];
-        if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z))
-            return sp_fail(ctx, SP_ERR_INVALID,
-                           "%s: vertex %u of mesh '%s' has a non-finite coordinate",
-                           path, v, am->mName.data);
-        s = sp_mb_vertex(ctx, b, p.x, p.y, p.z);
-    }
+    for (int v = 0; v < am->nverts && !s; v++)
+        s = sp_mb_vertex(ctx, b, am->xyz[3 * v], am->xyz[3 * v + 1], am->xyz[3 * v + 2]);
     int idx[64];
-    for (unsigned f = 0; f < am->mNumFaces && !s; f++) {
-        const struct aiFace *face = &am->mFaces[f];
-        if (face->mNumIndices < 3) {
+    for (int f = 0; f < am->nfaces && !s; f++) {
+        int n = am->face_count[f];
+        const int *fi = am->index + am->face_start[f];
+        if (n < 3) {
             st->dropped_small++;
             continue;
         }
-        if (face->mNumIndices != 3)
+        if (n != 3)
             st->all_triangles = 0;
-        int n = (int)face->mNumIndices;
         int *ix = n <= 64 ? idx : malloc((size_t)n * sizeof(int));
         if (!ix)
             return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
-        for (int k = 0; k < n && !s; k++) {
-            if (face->mIndices[k] >= am->mNumVertices)
-                s = sp_fail(ctx, SP_ERR_INVALID, "%s: face %u has a bad vertex index",
-                            path, f);
-            ix[k] = base + (int)face->mIndices[k];
-        }
-        if (!s)
-            s = sp_mb_polygon(ctx, b, ix, n);
+        for (int k = 0; k < n; k++)
+            ix[k] = base + fi[k]; /* < nverts: checked by sp_model_import */
+        s = sp_mb_polygon(ctx, b, ix, n);
         if (ix != idx)
             free(ix);
     }
@@ -92,23 +80,16 @@ static void drop_zero_area(sp_mesh *m, load_stats *st)
 sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
 {
     memset(out, 0, sizeof *out);
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
-        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open model file: %s", path,
-                       strerror(errno));
-    fclose(probe);
-    const struct aiScene *as = aiImportFile(
-        path, aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
-    if (!as)
-        return sp_fail(ctx, SP_ERR_PARSE, "%s: cannot read model: %s", path,
-                       aiGetErrorString());
+    sp_import as;
+    sp_status s = sp_model_import(ctx, path, aiProcess_JoinIdenticalVertices, &as);
+    if (s)
+        return s;
     sp_mesh_builder b;
     sp_mb_init(&b);
     load_stats st = {0, 0, 1};
-    sp_status s = SP_OK;
-    for (unsigned i = 0; i < as->mNumMeshes && !s; i++)
-        s = append_mesh(ctx, path, as->mMeshes[i], &b, &st);
-    aiReleaseImport(as);
+    for (int i = 0; i < as.nmeshes && !s; i++)
+        s = append_mesh(ctx, path, &as.meshes[i], &b, &st);
+    sp_import_free(&as);
     if (!s && b.m.npolys == 0)
         s = sp_fail(ctx, SP_ERR_INVALID, "%s: the model has no polygons", path);
     if (!s)
