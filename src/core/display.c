@@ -8,6 +8,7 @@
  *   mark2      MIT Mark II, 144 lines x 262144 samples, ~150 mm wide image
  *              (pitch 150 mm / 262144 = 0.572 um), 75 mm tall.
  */
+#include "core/suggest.h"
 #include "core/yaml.h"
 
 #include <math.h>
@@ -107,8 +108,13 @@ static sp_status set_enum(sp_context *ctx, int *field, const char *key,
             if (j + 1 < n)
                 strcat(list, ", ");
         }
-        return sp_fail(ctx, SP_ERR_INVALID, "%s: unknown value '%s' (one of: %s)",
-                       key, value, list);
+        const char *known[8];
+        for (int j = 0; j < n && j < 7; j++)
+            known[j] = names[j];
+        known[n < 7 ? n : 7] = NULL;
+        char hint[96];
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: unknown value '%s'%s (one of: %s)",
+                       key, value, sp_did_you_mean(value, known, NULL, hint, sizeof hint), list);
     }
     *field = i;
     return SP_OK;
@@ -168,12 +174,18 @@ sp_status sp_display_set(sp_context *ctx, sp_display *d, const char *key,
             return set_number(ctx, field, k, value);
         }
     }
+    const char *names[NKEYS + 2];
+    for (size_t i = 0; i < NKEYS; i++)
+        names[i] = KEYS[i].key;
+    names[NKEYS] = "preset";
+    names[NKEYS + 1] = NULL;
+    char hint[96];
     return sp_fail(ctx, SP_ERR_INVALID,
-                   "%s: unknown display key (known: scanplanes, samples, pitch_mm, "
+                   "%s: unknown display key%s (known: scanplanes, samples, pitch_mm, "
                    "wavelength_nm, reference_angle_deg, scanplane_spacing_mm, "
                    "viewer_distance_mm, falloff, intensity, reference_amplitude, "
                    "nyquist, preset)",
-                   key);
+                   key, sp_did_you_mean(key, names, NULL, hint, sizeof hint));
 }
 
 /* The band of s = sin(direction from the point to the sample), s in

@@ -2,6 +2,7 @@
  * yaml.c -- libfyaml helpers with located error messages.
  */
 #include "core/yaml.h"
+#include "core/suggest.h"
 
 #include <errno.h>
 #include <math.h>
@@ -197,4 +198,50 @@ const char *sp_yaml_key(struct fy_node_pair *p, char *buf, size_t size)
     memcpy(buf, s, len);
     buf[len] = '\0';
     return buf;
+}
+
+/* "did you mean 'x'?; " or "" for the message's parenthesis. */
+static void hint_of(const char *word, const char *const *allowed, char *buf, size_t size)
+{
+    const char *s = sp_suggest(word, allowed, NULL);
+    if (s)
+        snprintf(buf, size, "did you mean '%s'?; ", s);
+    else
+        buf[0] = '\0';
+}
+
+sp_status sp_yaml_check_keys(sp_context *ctx, const char *path,
+                             struct fy_node *map, const char *what,
+                             const char *const *allowed)
+{
+    void *it = NULL;
+    struct fy_node_pair *p;
+    char key[128], hint[192], list[640];
+    while (map && (p = fy_node_mapping_iterate(map, &it))) {
+        struct fy_node *k = fy_node_pair_key(p);
+        if (!k || !fy_node_is_scalar(k))
+            return sp_yaml_fail(ctx, SP_ERR_PARSE, path, k ? k : map,
+                                "a key in %s is not a plain name", what);
+        sp_yaml_key(p, key, sizeof key);
+        int ok = 0;
+        for (int i = 0; allowed[i] && !ok; i++)
+            ok = !strcmp(key, allowed[i]);
+        if (ok)
+            continue;
+        hint_of(key, allowed, hint, sizeof hint);
+        return sp_yaml_fail(ctx, SP_ERR_PARSE, path, k,
+                            "unknown key '%s' in %s (%sexpected one of: %s)", key, what,
+                            hint, sp_join_words(allowed, list, sizeof list));
+    }
+    return SP_OK;
+}
+
+sp_status sp_yaml_unknown_value(sp_context *ctx, const char *path,
+                                struct fy_node *n, const char *what,
+                                const char *value, const char *const *allowed)
+{
+    char hint[192], list[640];
+    hint_of(value, allowed, hint, sizeof hint);
+    return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n, "unknown %s '%s' (%sone of: %s)", what,
+                        value, hint, sp_join_words(allowed, list, sizeof list));
 }

@@ -39,6 +39,27 @@ sp_status sp_yaml_int(sp_context *ctx, const char *path, struct fy_node *n,
 sp_status sp_yaml_doubles(sp_context *ctx, const char *path, struct fy_node *n,
                           const char *what, int count, double *out);
 
+/*
+ * Every key of `map` must be one of `allowed` (NULL-terminated); `what`
+ * names the mapping in the message ("a material").  An unknown key is
+ * SP_ERR_PARSE at the key: "path:line:col: unknown key 'colour' in a
+ * material (did you mean 'color'?; expected one of: ambient, ...)", the
+ * suggestion from sp_suggest (core/suggest.h) with sp_known_aliases.
+ * A key that is not a scalar is reported as such.
+ */
+sp_status sp_yaml_check_keys(sp_context *ctx, const char *path,
+                             struct fy_node *map, const char *what,
+                             const char *const *allowed);
+
+/*
+ * The error for a value that is not one of `allowed`: "path:line:col:
+ * unknown <what> 'cubee' (did you mean 'cube'?; one of: cube, box, ...)".
+ * Returns SP_ERR_PARSE.
+ */
+sp_status sp_yaml_unknown_value(sp_context *ctx, const char *path,
+                                struct fy_node *n, const char *what,
+                                const char *value, const char *const *allowed);
+
 /* The key text of a mapping pair ("" if not a scalar). */
 const char *sp_yaml_key(struct fy_node_pair *p, char *buf, size_t size);
 

@@ -4,6 +4,7 @@
  * lights, view and animation.  Every error names file:line:column of the
  * node at fault; unknown keys are errors.  Key reference: docs/scene.md.
  */
+#include "core/suggest.h"
 #include "core/yaml.h"
 #include "scene/scene_internal.h"
 
@@ -43,30 +44,12 @@ static sp_status need_sequence(const pctx *pc, struct fy_node *n, const char *wh
     return SP_OK;
 }
 
-/* Every key of map must be one of `allowed` (NULL-terminated). */
+/* Every key of map must be one of `allowed` (NULL-terminated); an unknown
+ * one is an error that suggests the nearest (core/suggest.h). */
 static sp_status check_keys(const pctx *pc, struct fy_node *map, const char *what,
                             const char *const *allowed)
 {
-    void *it = NULL;
-    struct fy_node_pair *p;
-    char key[KEYBUF];
-    while ((p = fy_node_mapping_iterate(map, &it))) {
-        sp_yaml_key(p, key, sizeof key);
-        int ok = 0;
-        for (int i = 0; allowed[i] && !ok; i++)
-            ok = !strcmp(key, allowed[i]);
-        if (!ok) {
-            char list[512] = "";
-            for (int i = 0; allowed[i]; i++) {
-                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
-                strncat(list, allowed[i], sizeof list - strlen(list) - 1);
-            }
-            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
-                                "unknown key '%s' in %s (expected one of: %s)", key,
-                                what, list);
-        }
-    }
-    return SP_OK;
+    return sp_yaml_check_keys(pc->ctx, pc->path, map, what, allowed);
 }
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
@@ -256,9 +239,7 @@ static sp_status read_shape_params(const pctx *pc, struct fy_node *map,
     if (!s) s = opt_double(pc, map, "radius", &sp->radius);
     if (!s) s = opt_double(pc, map, "height", &sp->height);
     if (!s) s = opt_double(pc, map, "major", &sp->major);
-    if (!s) s = opt_double(pc, map, "major_radius", &sp->major);
     if (!s) s = opt_double(pc, map, "minor", &sp->minor);
-    if (!s) s = opt_double(pc, map, "minor_radius", &sp->minor);
     if (!s) s = opt_int(pc, map, "segments", 3, 100000, &sp->segments);
     if (!s) s = opt_int(pc, map, "rings", 2, 100000, &sp->rings);
     if (!s) s = opt_int(pc, map, "sides", 3, 100000, &sp->sides);
@@ -270,44 +251,30 @@ static sp_status read_shape_params(const pctx *pc, struct fy_node *map,
     return s;
 }
 
-/* Other names users write for the built-in shapes. */
-static const char *canonical_shape(const char *shape)
-{
-    static const char *const alias[][2] = {
-        {"square_plate", "square"}, {"revolution", "revolve"},
-        {"surface_of_revolution", "revolve"}, {"inline", "mesh"}};
-    for (size_t i = 0; i < sizeof alias / sizeof alias[0]; i++)
-        if (!strcmp(shape, alias[i][0]))
-            return alias[i][1];
-    return shape;
-}
+/* The built-in shapes, as `shape:` names them (docs/scene.md). */
+static const char *const SHAPES[] = {"cube", "box",    "square", "plate", "sphere",
+                                     "cylinder", "torus", "revolve", "mesh", NULL};
 
 static int is_shape_name(const char *shape)
 {
-    static const char *const names[] = {"cube", "box", "square", "plate", "sphere",
-                                        "cylinder", "torus"};
-    shape = canonical_shape(shape);
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (!strcmp(shape, names[i]))
+    for (int i = 0; SHAPES[i]; i++)
+        if (!strcmp(shape, SHAPES[i]))
             return 1;
     return 0;
 }
 
-static sp_status build_shape(const pctx *pc, struct fy_node *map, const char *shape,
-                             sp_mesh *out)
+static sp_status build_shape(const pctx *pc, struct fy_node *map, struct fy_node *shape_node,
+                             const char *shape, sp_mesh *out)
 {
-    static const char *const k_cube[] = {"shape", "type", "size", NULL};
-    static const char *const k_sphere[] = {"shape", "type", "radius", "segments", "rings", NULL};
-    static const char *const k_cyl[] = {"shape", "type", "radius", "height", "segments", "caps", NULL};
-    static const char *const k_torus[] = {"shape",        "type",         "major",        "minor",
-                                          "major_radius", "minor_radius", "segments",
-                                          "sides",        NULL};
-    static const char *const k_rev[] = {"shape", "type", "profile", "segments", NULL};
-    static const char *const k_mesh[] = {"shape", "type", "vertices", "faces", NULL};
+    static const char *const k_cube[] = {"shape", "size", NULL};
+    static const char *const k_sphere[] = {"shape", "radius", "segments", "rings", NULL};
+    static const char *const k_cyl[] = {"shape", "radius", "height", "segments", "caps", NULL};
+    static const char *const k_torus[] = {"shape", "major", "minor", "segments", "sides", NULL};
+    static const char *const k_rev[] = {"shape", "profile", "segments", NULL};
+    static const char *const k_mesh[] = {"shape", "vertices", "faces", NULL};
     shape_params sp = {{10, 10, 10}, 5, 10, 8, 3, 32, 16, 16, 1};
     sp_context *ctx = pc->ctx;
     sp_status s;
-    shape = canonical_shape(shape);
     const char *const *keys = !strcmp(shape, "sphere")     ? k_sphere
                               : !strcmp(shape, "cylinder") ? k_cyl
                               : !strcmp(shape, "torus")    ? k_torus
@@ -318,9 +285,7 @@ static sp_status build_shape(const pctx *pc, struct fy_node *map, const char *sh
                                   ? k_cube
                                   : NULL;
     if (!keys)
-        return sp_yaml_fail(ctx, SP_ERR_PARSE, pc->path, lookup(map, "shape"),
-                            "unknown shape '%s' (cube, box, square, plate, sphere, "
-                            "cylinder, torus, revolve, mesh)", shape);
+        return sp_yaml_unknown_value(ctx, pc->path, shape_node, "shape", shape, SHAPES);
     if (map && (s = check_keys(pc, map, "the model", keys)))
         return s;
     if (!strcmp(shape, "mesh"))
@@ -366,137 +331,124 @@ static void dir_of(const char *path, char *dir, size_t size)
     dir[n] = '\0';
 }
 
-static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
+/* `model: NAME` that names no file: the error, with the spelling of a
+ * built-in shape when NAME is (close to) one. */
+static sp_status missing_model_file(const pctx *pc, struct fy_node *n, const char *name,
+                                    sp_status s)
+{
+    const char *shape = is_shape_name(name) ? name : sp_suggest(name, SHAPES, NULL);
+    if (!shape)
+        return relocate(pc, n, s);
+    char msg[SP_ERROR_MAX];
+    snprintf(msg, sizeof msg, "%s", pc->ctx->error);
+    return sp_yaml_fail(pc->ctx, s, pc->path, n,
+                        "%s (did you mean the built-in shape: 'model: {shape: %s}'?)", msg,
+                        shape);
+}
+
+static sp_status parse_model_file(const pctx *pc, struct fy_node *n, sp_mesh *out)
 {
     char buf[1024], full[2048], dir[1024];
-    sp_status s;
-    struct fy_node *fn = n && fy_node_is_mapping(n) && fy_node_mapping_item_count(n) == 1
-                             ? (lookup(n, "file") ? lookup(n, "file") : lookup(n, "path"))
-                             : NULL;
-    if (fn) /* `model: {file: bunny.obj}` is `model: bunny.obj` */
-        n = fn;
-    if (n && fy_node_is_scalar(n)) {
-        if ((s = sp_yaml_text(pc->ctx, pc->path, n, "model", buf, sizeof buf)))
-            return s;
-        dir_of(pc->path, dir, sizeof dir);
-        snprintf(full, sizeof full, "%s%s", buf[0] == '/' ? "" : dir, buf);
-        /* `model: torus` names a built-in shape with its default
-         * parameters, unless a file of that name is there. */
-        FILE *probe = is_shape_name(buf) ? fopen(full, "rb") : NULL;
-        if (is_shape_name(buf) && !probe)
-            return build_shape(pc, NULL, buf, out);
-        if (probe)
-            fclose(probe);
-        s = sp_mesh_load_file(pc->ctx, full, out);
-        return s ? relocate(pc, n, s) : SP_OK;
-    }
-    if ((s = need_mapping(pc, n, "model (a file path or {shape: ...})")))
+    sp_status s = sp_yaml_text(pc->ctx, pc->path, n, "model", buf, sizeof buf);
+    if (s)
         return s;
-    struct fy_node *sh = lookup(n, "shape"), *ty = lookup(n, "type");
-    if (sh && ty)
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, ty,
-                            "give 'shape' or 'type', not both");
-    if (!sh)
-        sh = ty; /* `type:` is another spelling of `shape:` */
-    if (!sh && fy_node_mapping_item_count(n) == 1) {
-        /* `{torus: {major: 8, minor: 3}}`: the shape's name as the key, its
-         * parameters (or nothing) as the value */
+    dir_of(pc->path, dir, sizeof dir);
+    snprintf(full, sizeof full, "%s%s", buf[0] == '/' ? "" : dir, buf);
+    s = sp_mesh_load_file(pc->ctx, full, out);
+    if (s == SP_ERR_IO && !strchr(buf, '/') && !strchr(buf, '.'))
+        return missing_model_file(pc, n, buf, s);
+    return s ? relocate(pc, n, s) : SP_OK;
+}
+
+/* A model mapping without `shape:`: say which spelling was meant. */
+static sp_status model_without_shape(const pctx *pc, struct fy_node *n)
+{
+    static const char *const just_shape[] = {"shape", NULL};
+    if (fy_node_mapping_item_count(n) >= 1) {
+        char key[128];
         struct fy_node_pair *p = fy_node_mapping_get_by_index(n, 0);
-        struct fy_node *v = fy_node_pair_value(p);
-        sp_yaml_key(p, buf, sizeof buf);
-        const char *c = canonical_shape(buf);
-        if (is_shape_name(c) || !strcmp(c, "revolve") || !strcmp(c, "mesh")) {
-            if (v && fy_node_is_scalar(v)) { /* `{cube: }`, `{cube: ~}` */
-                size_t len;
-                const char *t = fy_node_get_scalar(v, &len);
-                if (!t || len == 0 || (len == 1 && t[0] == '~') ||
-                    (len == 4 && !strncmp(t, "null", 4)))
-                    v = NULL;
-            }
-            if (v && (s = need_mapping(pc, v, "shape parameters")))
-                return s;
-            if (!v && !is_shape_name(c)) /* revolve and mesh have no defaults */
-                return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
-                                    "shape '%s' needs its parameters (%s)", c,
-                                    !strcmp(c, "mesh") ? "vertices, faces" : "profile");
-            return build_shape(pc, v, buf, out);
+        struct fy_node *k = fy_node_pair_key(p);
+        sp_yaml_key(p, key, sizeof key);
+        if (is_shape_name(key)) /* `{torus: {major: 8}}` */
+            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, k,
+                                "unknown key '%s' in a model (did you mean "
+                                "'{shape: %s, ...}', the parameters beside 'shape'?)",
+                                key, key);
+        if (!strcmp(key, "file") || !strcmp(key, "path")) /* `{file: bunny.obj}` */
+            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, k,
+                                "unknown key '%s' in a model (did you mean "
+                                "'model: FILE', the path itself?)", key);
+        void *it = NULL;
+        while ((p = fy_node_mapping_iterate(n, &it))) { /* `type: torus` */
+            sp_yaml_key(p, key, sizeof key);
+            if (sp_suggest(key, just_shape, NULL))
+                return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
+                                    "unknown key '%s' in a model (did you mean 'shape'?)",
+                                    key);
         }
     }
+    char list[256];
+    return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
+                        "a built-in model needs 'shape:' (%s), or give a file path",
+                        sp_join_words(SHAPES, list, sizeof list));
+}
+
+/* `model:` is a file path (relative to the scene file) or a mapping
+ * {shape: NAME, parameters...}. */
+static sp_status parse_model(const pctx *pc, struct fy_node *n, sp_mesh *out)
+{
+    char buf[64];
+    sp_status s;
+    if (n && fy_node_is_scalar(n))
+        return parse_model_file(pc, n, out);
+    if ((s = need_mapping(pc, n, "model (a file path or {shape: ...})")))
+        return s;
+    struct fy_node *sh = lookup(n, "shape");
     if (!sh)
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
-                            "a built-in model needs 'shape:' (cube, box, square, "
-                            "plate, sphere, cylinder, torus, revolve, mesh)");
+        return model_without_shape(pc, n);
     if ((s = sp_yaml_text(pc->ctx, pc->path, sh, "shape", buf, sizeof buf)))
         return s;
-    return build_shape(pc, n, buf, out);
+    return build_shape(pc, n, sh, buf, out);
 }
 
 /* ---------------------------------------------------------------- */
 /* Transforms                                                        */
 /* ---------------------------------------------------------------- */
 
-/* The rotation axis: x, y or z (either case), or a vector along one of
- * them ([0, 1, 0]; a negative one turns the other way: *sign = -1). */
-static sp_status parse_axis(const pctx *pc, struct fy_node *an, char *axis, double *sign)
+/* The rotation axis: x, y or z. */
+static sp_status parse_axis(const pctx *pc, struct fy_node *an, char *axis)
 {
-    char buf[8];
+    static const char *const axes[] = {"x", "y", "z", NULL};
+    char buf[32];
     sp_status s;
-    *sign = 1.0;
-    if (an && fy_node_is_sequence(an)) {
-        double v[3];
-        if ((s = sp_yaml_doubles(pc->ctx, pc->path, an, "axis [x, y, z]", 3, v)))
-            return s;
-        int k = -1, nz = 0;
-        for (int i = 0; i < 3; i++)
-            if (v[i] != 0)
-                k = i, nz++;
-        if (nz != 1)
-            return sp_yaml_fail(pc->ctx, SP_ERR_RANGE, pc->path, an,
-                                "'axis' as a vector must lie along x, y or z "
-                                "(e.g. [0, 1, 0])");
-        *axis = (char)('x' + k);
-        *sign = v[k] < 0 ? -1.0 : 1.0;
-        return SP_OK;
-    }
+    if (an && fy_node_is_sequence(an))
+        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, an,
+                            "'axis' must be x, y or z, not a vector (for [0, -1, 0] "
+                            "write 'axis: y' and negate 'deg')");
     if ((s = sp_yaml_text(pc->ctx, pc->path, an, "axis", buf, sizeof buf)))
         return s;
-    if (buf[0] >= 'X' && buf[0] <= 'Z' && !buf[1])
-        buf[0] = (char)(buf[0] - 'X' + 'x');
     if (strcmp(buf, "x") && strcmp(buf, "y") && strcmp(buf, "z"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, an,
-                            "'axis' must be x, y or z, not '%s'", buf);
+        return sp_yaml_unknown_value(pc->ctx, pc->path, an, "axis", buf, axes);
     *axis = buf[0];
     return SP_OK;
 }
 
 static sp_status parse_rotate(const pctx *pc, struct fy_node *n, sp_xstep *st)
 {
-    /* `degrees` and `angle` (in degrees) are other spellings of `deg` */
-    static const char *const keys[] = {"axis", "deg", "degrees", "angle", "about", NULL};
+    static const char *const keys[] = {"axis", "deg", "about", NULL};
     sp_status s;
     if ((s = need_mapping(pc, n, "rotate ({axis: x|y|z, deg: D, about: [x, y, z]})")) ||
         (s = check_keys(pc, n, "rotate", keys)))
         return s;
-    struct fy_node *an = lookup(n, "axis"), *dn = NULL, *cn = lookup(n, "about");
-    static const char *const dkeys[] = {"deg", "degrees", "angle"};
-    for (int i = 0; i < 3; i++) {
-        struct fy_node *d = lookup(n, dkeys[i]);
-        if (d && dn)
-            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, d,
-                                "rotate takes one of deg, degrees, angle");
-        if (d)
-            dn = d;
-    }
+    struct fy_node *an = lookup(n, "axis"), *dn = lookup(n, "deg"), *cn = lookup(n, "about");
     if (!an || !dn)
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
                             "rotate needs 'axis' and 'deg'");
-    double sign;
-    if ((s = parse_axis(pc, an, &st->axis, &sign)))
+    if ((s = parse_axis(pc, an, &st->axis)))
         return s;
     st->kind = SP_XS_ROTATE;
     if ((s = sp_yaml_double(pc->ctx, pc->path, dn, "deg", &st->deg)))
         return s;
-    st->deg *= sign;
     return cn ? sp_yaml_doubles(pc->ctx, pc->path, cn, "about", 3, st->v) : SP_OK;
 }
 
@@ -528,8 +480,9 @@ static sp_status parse_step(const pctx *pc, struct fy_node *item, sp_xstep *st)
     }
     if (!strcmp(key, "rotate"))
         return parse_rotate(pc, v, st);
-    return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
-                        "unknown transform step '%s' (scale, rotate, translate)", key);
+    static const char *const steps[] = {"scale", "rotate", "translate", NULL};
+    return sp_yaml_unknown_value(pc->ctx, pc->path, fy_node_pair_key(p), "transform step", key,
+                                 steps);
 }
 
 static sp_status parse_steps(const pctx *pc, struct fy_node *n, const char *what,
@@ -580,25 +533,24 @@ static sp_status parse_material(const pctx *pc, struct fy_node *n, sp_material *
 static sp_status parse_representation(const pctx *pc, struct fy_node *n,
                                       sp_representation *r)
 {
-    static const char *const names[] = {"wireframe", "dense", "anisotropic", "microfacet"};
+    /* in the order of sp_representation */
+    static const char *const names[] = {"wireframe", "dense", "anisotropic", "microfacet", NULL};
     char buf[32];
     sp_status s = sp_yaml_text(pc->ctx, pc->path, n, "representation", buf, sizeof buf);
     if (s)
         return s;
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; names[i]; i++)
         if (!strcmp(buf, names[i])) {
             *r = (sp_representation)i;
             return SP_OK;
         }
-    return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
-                        "unknown representation '%s' (wireframe, dense, anisotropic, "
-                        "microfacet)", buf);
+    return sp_yaml_unknown_value(pc->ctx, pc->path, n, "representation", buf, names);
 }
 
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
     static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate", "animation", NULL};
+                                       "representation", "animate", NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
     sp_material_default(&o->material);
@@ -616,12 +568,7 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "transform")) &&
         (s = parse_steps(pc, v, "transform", &o->steps, &o->nsteps)))
         return s;
-    if (lookup(n, "animate") && lookup(n, "animation"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, lookup(n, "animation"),
-                            "give 'animate' or 'animation', not both");
-    if (!(v = lookup(n, "animate")))
-        v = lookup(n, "animation"); /* another spelling of the per-frame increments */
-    if (v && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
+    if ((v = lookup(n, "animate")) && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
         return s;
     if ((v = lookup(n, "material")) && (s = parse_material(pc, v, &o->material)))
         return s;
@@ -662,18 +609,19 @@ static sp_status set_ambient(const pctx *pc, struct fy_node *v, sp_scene *sc)
 }
 
 /* A point or directional light from the mapping v (position or direction,
- * intensity; `type` too when allow_type). */
-static sp_status add_light(const pctx *pc, struct fy_node *v, int point, int allow_type,
-                           sp_scene *sc)
+ * intensity). */
+static sp_status add_light(const pctx *pc, struct fy_node *v, int point, sp_scene *sc)
 {
     static const char *const kpoint[] = {"position", "intensity", NULL};
     static const char *const kdir[] = {"direction", "intensity", NULL};
-    static const char *const kpoint_t[] = {"type", "position", "intensity", NULL};
-    static const char *const kdir_t[] = {"type", "direction", "intensity", NULL};
     const char *key = point ? "point" : "directional";
-    const char *const *keys = allow_type ? (point ? kpoint_t : kdir_t) : (point ? kpoint : kdir);
+    const char *vec_key = point ? "position" : "direction";
     sp_status s;
-    if ((s = need_mapping(pc, v, key)) || (s = check_keys(pc, v, key, keys)))
+    if ((s = need_mapping(pc, v, point ? "point (a light: {position: [x, y, z], intensity: I})"
+                                       : "directional (a light: {direction: [x, y, z], "
+                                         "intensity: I})")) ||
+        (s = check_keys(pc, v, point ? "a point light" : "a directional light",
+                        point ? kpoint : kdir)))
         return s;
     sp_light *nl = realloc(sc->lights, (size_t)(sc->nlights + 1) * sizeof *nl);
     if (!nl)
@@ -682,12 +630,12 @@ static sp_status add_light(const pctx *pc, struct fy_node *v, int point, int all
     sp_light *l = &sc->lights[sc->nlights++];
     l->kind = point ? SP_LIGHT_POINT : SP_LIGHT_DIRECTIONAL;
     l->intensity = 1.0;
-    struct fy_node *vec = lookup(v, point ? "position" : "direction");
+    struct fy_node *vec = lookup(v, vec_key);
     if (!vec)
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, v, "a %s light needs '%s'",
-                            key, point ? "position" : "direction");
+                            key, vec_key);
     double xyz[3];
-    if ((s = sp_yaml_doubles(pc->ctx, pc->path, vec, point ? "position" : "direction", 3, xyz)) ||
+    if ((s = sp_yaml_doubles(pc->ctx, pc->path, vec, vec_key, 3, xyz)) ||
         (s = opt_double(pc, v, "intensity", &l->intensity)))
         return s;
     double len = sqrt(xyz[0] * xyz[0] + xyz[1] * xyz[1] + xyz[2] * xyz[2]);
@@ -704,89 +652,41 @@ static sp_status add_light(const pctx *pc, struct fy_node *v, int point, int all
     return SP_OK;
 }
 
-/* `- {type: point|directional|ambient, ...}`: the same lights, spelt with a
- * type key (ambient takes `intensity` or `level`). */
-static sp_status parse_typed_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
-{
-    static const char *const kamb[] = {"type", "intensity", "level", NULL};
-    char type[KEYBUF];
-    struct fy_node *t = lookup(item, "type");
-    sp_status s = sp_yaml_text(pc->ctx, pc->path, t, "type", type, sizeof type);
-    if (s)
-        return s;
-    if (!strcmp(type, "ambient")) {
-        struct fy_node *v = lookup(item, "intensity") ? lookup(item, "intensity")
-                                                      : lookup(item, "level");
-        if ((s = check_keys(pc, item, "ambient light", kamb)))
-            return s;
-        if (!v)
-            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, item,
-                                "an ambient light needs 'intensity'");
-        return set_ambient(pc, v, sc);
-    }
-    if (strcmp(type, "point") && strcmp(type, "directional"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, t,
-                            "unknown light type '%s' (ambient, point, directional)", type);
-    return add_light(pc, item, !strcmp(type, "point"), 1, sc);
-}
-
-/* One pair `ambient: L`, `point: {...}` or `directional: {...}`; a list of
- * lights of that kind is accepted as the value too. */
-static sp_status parse_light_pair(const pctx *pc, struct fy_node_pair *p, sp_scene *sc)
-{
-    struct fy_node *v = fy_node_pair_value(p);
-    char key[KEYBUF];
-    sp_yaml_key(p, key, sizeof key);
-    if (!strcmp(key, "ambient"))
-        return set_ambient(pc, v, sc);
-    int point = !strcmp(key, "point");
-    if (!point && strcmp(key, "directional"))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
-                            "unknown light '%s' (ambient, point, directional)", key);
-    if (v && fy_node_is_sequence(v)) {
-        void *it = NULL;
-        struct fy_node *item;
-        sp_status s = SP_OK;
-        while (!s && (item = fy_node_sequence_iterate(v, &it)))
-            s = add_light(pc, item, point, 0, sc);
-        return s;
-    }
-    return add_light(pc, v, point, 0, sc);
-}
-
+/* One list item: exactly one of `ambient: L`, `point: {...}`,
+ * `directional: {...}`. */
 static sp_status parse_light(const pctx *pc, struct fy_node *item, sp_scene *sc)
 {
+    static const char *const kinds[] = {"ambient", "point", "directional", NULL};
     sp_status s = need_mapping(pc, item, "light (- ambient: L, - point: {...}, - directional: {...})");
     if (s)
         return s;
-    if (lookup(item, "type"))
-        return parse_typed_light(pc, item, sc);
+    if ((s = check_keys(pc, item, "a light", kinds)))
+        return s;
     if (fy_node_mapping_item_count(item) != 1)
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, item,
-                            "each light holds exactly one of ambient, point, directional");
-    return parse_light_pair(pc, fy_node_mapping_get_by_index(item, 0), sc);
+                            "each light holds exactly one of ambient, point, directional "
+                            "(one list item per light)");
+    struct fy_node_pair *p = fy_node_mapping_get_by_index(item, 0);
+    struct fy_node *v = fy_node_pair_value(p);
+    char key[32];
+    sp_yaml_key(p, key, sizeof key);
+    if (!strcmp(key, "ambient"))
+        return set_ambient(pc, v, sc);
+    return add_light(pc, v, !strcmp(key, "point"), sc);
 }
 
-/* `lights:` is a list of lights, or one mapping {ambient: L, point: ...,
- * directional: ...}. */
+/* `lights:` is a list of lights. */
 static sp_status parse_lights(const pctx *pc, struct fy_node *n, sp_scene *sc)
 {
-    if (!n || !(fy_node_is_sequence(n) || fy_node_is_mapping(n)))
-        return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n,
-                            "'lights' must be a list of lights or a mapping");
+    sp_status s = need_sequence(pc, n, "lights (- ambient: L, - point: {...}, - directional: {...})");
+    if (s)
+        return s;
     /* Given lights replace the defaults entirely. */
     free(sc->lights);
     sc->lights = NULL;
     sc->nlights = 0;
     sc->ambient = 0.0;
     void *it = NULL;
-    sp_status s = SP_OK;
-    if (fy_node_is_mapping(n)) {
-        struct fy_node_pair *p;
-        while (!s && (p = fy_node_mapping_iterate(n, &it)))
-            s = parse_light_pair(pc, p, sc);
-        return s;
-    }
     struct fy_node *item;
     while (!s && (item = fy_node_sequence_iterate(n, &it)))
         s = parse_light(pc, item, sc);
@@ -814,9 +714,9 @@ static sp_status parse_view(const pctx *pc, struct fy_node *n, sp_scene_view *v)
     if (sh) {
         if ((s = sp_yaml_text(pc->ctx, pc->path, sh, "shading", buf, sizeof buf)))
             return s;
+        static const char *const modes[] = {"flat", "smooth", NULL};
         if (strcmp(buf, "flat") && strcmp(buf, "smooth"))
-            return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, sh,
-                                "'shading' must be flat or smooth, not '%s'", buf);
+            return sp_yaml_unknown_value(pc->ctx, pc->path, sh, "shading", buf, modes);
         v->smooth = !strcmp(buf, "smooth");
     }
     return SP_OK;
