@@ -92,6 +92,8 @@ foreach(td ${TEST_DIRS})
       else()
         set_tests_properties(${stage}/${tname} PROPERTIES LABELS quick)
       endif()
+      # exit status 77: skipped (e.g. a test model package is not installed)
+      set_tests_properties(${stage}/${tname} PROPERTIES SKIP_RETURN_CODE 77)
       set_tests_properties(${stage}/${tname} PROPERTIES
         ENVIRONMENT "SP_SOURCE_DIR=${CMAKE_SOURCE_DIR};SP_BINARY_DIR=${CMAKE_BINARY_DIR};SP_CLI=$<TARGET_FILE:scanplane>")
     endforeach()

@@ -190,9 +190,25 @@ sp_status sp_mesh_from_arrays(sp_context *ctx, const double *xyz, int nverts,
  */
 sp_status sp_mesh_merge_coplanar(sp_context *ctx, sp_mesh *m, double tol_mm);
 
+/*
+ * Weld vertices closer than tol_mm (Euclidean) into one, in place: each
+ * vertex joins the first earlier vertex kept within tol_mm, faces are
+ * re-indexed, corners that became equal to their neighbour are removed and
+ * faces left with fewer than 3 corners or a repeated corner are dropped.
+ * Normals are recomputed when the mesh has them.  *welded (vertices
+ * removed) and *dropped (faces removed) may be NULL.  tol_mm <= 0: nothing.
+ */
+sp_status sp_mesh_weld(sp_context *ctx, sp_mesh *m, double tol_mm, int *welded,
+                       int *dropped);
+
+/* Tolerance of the weld applied to model files: this fraction of the
+ * model's bounding-box diagonal (docs/scene.md). */
+#define SP_WELD_RELATIVE 1e-5
+
 /* A model file through Assimp (OBJ, PLY, STL, OFF, 3DS, Collada, glTF...),
- * polygons kept; all meshes of the file joined, node transforms applied.
- * If every face of the file is a triangle, coplanar neighbours are merged.
+ * polygons kept; all meshes of the file joined, node transforms applied,
+ * vertices welded by position (SP_WELD_RELATIVE).  If every face of the
+ * file is a triangle, coplanar neighbours are merged.
  * Faces with fewer than 3 vertices (points, lines) and zero-area faces are
  * dropped with a warning. */
 sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out);

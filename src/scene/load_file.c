@@ -2,7 +2,9 @@
  * load_file.c -- model files through Assimp's C API.
  *
  * Imported with aiProcess_JoinIdenticalVertices (shared vertices, so that
- * faces know their neighbours) and aiProcess_PreTransformVertices (node
+ * faces know their neighbours; it joins only vertices equal in every
+ * attribute, so the mesh is then welded by position, weld.c, within
+ * SP_WELD_RELATIVE of the model's size) and aiProcess_PreTransformVertices (node
  * transforms applied, one flat list of meshes), and deliberately without
  * aiProcess_Triangulate, so that a quad stays a quad.  Assimp's normals are
  * not used (its smoothing is wrong for PLY and OFF, assimp issue #4692):
@@ -89,6 +91,16 @@ static void drop_zero_area(sp_mesh *m, load_stats *st)
     m->npolys = out;
 }
 
+/* Weld by position (weld.c): files split vertices at smoothing groups,
+ * texture seams and (STL) at every corner. */
+static sp_status weld_model(sp_context *ctx, sp_mesh *m, load_stats *st)
+{
+    int dropped = 0;
+    sp_status s = sp_mesh_weld(ctx, m, SP_WELD_RELATIVE * sp_mesh_diagonal(m), NULL, &dropped);
+    st->dropped_zero += dropped;
+    return s;
+}
+
 sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
 {
     memset(out, 0, sizeof *out);
@@ -112,6 +124,8 @@ sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
     if (!s && b.m.npolys == 0)
         s = sp_fail(ctx, SP_ERR_INVALID, "%s: the model has no polygons", path);
     if (!s)
+        s = weld_model(ctx, &b.m, &st);
+    if (!s)
         drop_zero_area(&b.m, &st);
     if (!s && b.m.npolys == 0)
         s = sp_fail(ctx, SP_ERR_INVALID, "%s: every polygon of the model is degenerate", path);
@@ -120,7 +134,7 @@ sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
     else
         sp_mb_free(&b);
     if (!s && st.all_triangles)
-        s = sp_mesh_merge_coplanar(ctx, out, 1e-7 * sp_mesh_diagonal(out));
+        s = sp_mesh_merge_coplanar(ctx, out, SP_WELD_RELATIVE * sp_mesh_diagonal(out));
     if (s) {
         sp_mesh_free(out);
         return s;

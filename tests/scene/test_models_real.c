@@ -1,0 +1,124 @@
+/* test_models_real.c -- model files as users have them, from Debian's
+ * glmark2-data (/usr/share/glmark2/models) and assimp-testmodels
+ * (/usr/share/assimp/models; scripts/install-deps.sh installs both).
+ * Skipped (exit 77) when neither is installed; a part whose package is
+ * missing says so and is skipped. */
+#include "harness.h"
+#include "scanplane.h"
+
+#include <unistd.h>
+
+static sp_context ctx;
+static const char *GLMARK = "/usr/share/glmark2/models";
+static const char *ASSIMP = "/usr/share/assimp/models";
+static int have_glmark, have_assimp;
+
+static const char *model(char *buf, size_t n, const char *dir, const char *name)
+{
+    snprintf(buf, n, "%s/%s", dir, name);
+    return buf;
+}
+
+TEST(cube_3ds_is_six_quads)
+{
+    if (!have_glmark) {
+        printf("  skip: %s missing (glmark2-data)\n", GLMARK);
+        return;
+    }
+    char p[512];
+    sp_mesh m;
+    CHECK_MSG(sp_mesh_load_file(&ctx, model(p, sizeof p, GLMARK, "cube.3ds"), &m) == SP_OK,
+              "%s", ctx.error);
+    CHECK_MSG(m.nverts == 8 && m.npolys == 6, "%d vertices, %d polygons", m.nverts, m.npolys);
+    for (int q = 0; q < m.npolys; q++) {
+        CHECK(m.poly_count[q] == 4);
+        /* each face of the 2 mm cube has area 4 and an axis normal */
+        CHECK_NEAR(sp_mesh_polygon_area(&m, q), 4.0, 1e-5);
+        sp_vec3 n = m.pnormal[q];
+        CHECK_NEAR(fabs(n.x) + fabs(n.y) + fabs(n.z), 1.0, 1e-5);
+    }
+    sp_mesh_free(&m);
+}
+
+/* Wuson (assimp's test model) as PLY with one vertex per corner, STL, OFF
+ * and OBJ: welded, all four have the same vertices and polygons. */
+TEST(one_model_in_four_formats)
+{
+    if (!have_assimp) {
+        printf("  skip: %s missing (assimp-testmodels)\n", ASSIMP);
+        return;
+    }
+    const char *files[] = {"PLY/Wuson.ply", "STL/Wuson.stl", "OFF/Wuson.off", "OBJ/WusonOBJ.obj"};
+    int nv[4] = {0}, np[4] = {0};
+    for (int i = 0; i < 4; i++) {
+        char p[512];
+        sp_mesh m;
+        CHECK_MSG(sp_mesh_load_file(&ctx, model(p, sizeof p, ASSIMP, files[i]), &m) == SP_OK,
+                  "%s", ctx.error);
+        nv[i] = m.nverts;
+        np[i] = m.npolys;
+        /* shared: a closed triangle mesh has about half as many vertices
+         * as triangles (Euler); one vertex per corner would be 3x */
+        CHECK_MSG(m.nverts < m.npolys, "%s: %d vertices, %d polygons", files[i], m.nverts,
+                  m.npolys);
+        sp_mesh_free(&m);
+    }
+    for (int i = 1; i < 4; i++)
+        CHECK_MSG(nv[i] == nv[0] && np[i] == np[0], "%s: %d/%d vs %d/%d", files[i], nv[i],
+                  np[i], nv[0], np[0]);
+}
+
+/* An STL (one vertex per corner in the file) shades smoothly: every
+ * vertex normal is the average of several faces, so neighbouring faces'
+ * normals differ from it by less than they differ from each other. */
+TEST(stl_shades_smoothly)
+{
+    if (!have_assimp) {
+        printf("  skip: %s missing (assimp-testmodels)\n", ASSIMP);
+        return;
+    }
+    char p[512];
+    sp_mesh m;
+    CHECK_MSG(sp_mesh_load_file(&ctx, model(p, sizeof p, ASSIMP, "STL/sphereWithHole.stl"), &m) ==
+                  SP_OK, "%s", ctx.error);
+    int *valence = calloc((size_t)m.nverts, sizeof *valence);
+    for (int q = 0; q < m.npolys; q++)
+        for (int i = 0; i < m.poly_count[q]; i++)
+            valence[m.index[m.poly_start[q] + i]]++;
+    int shared = 0;
+    for (int v = 0; v < m.nverts; v++)
+        shared += valence[v] >= 3;
+    CHECK_MSG(shared > m.nverts * 9 / 10, "%d of %d vertices meet 3 or more faces", shared,
+              m.nverts);
+    /* the vertex normal differs from the face normal at that corner
+     * (unwelded they would be equal) */
+    double mean = 0;
+    int corners = 0;
+    for (int q = 0; q < m.npolys; q++)
+        for (int i = 0; i < m.poly_count[q]; i++) {
+            sp_vec3 a = m.vnormal[m.index[m.poly_start[q] + i]], b = m.pnormal[q];
+            double c = a.x * b.x + a.y * b.y + a.z * b.z;
+            mean += acos(c > 1 ? 1 : c);
+            corners++;
+        }
+    mean /= corners;
+    CHECK_MSG(mean > 0.02, "mean corner angle %.4f rad", mean);
+    free(valence);
+    sp_mesh_free(&m);
+}
+
+int main(void)
+{
+    sp_context_init(&ctx);
+    ctx.quiet = 1;
+    have_glmark = access(GLMARK, R_OK) == 0;
+    have_assimp = access(ASSIMP, R_OK) == 0;
+    if (!have_glmark && !have_assimp) {
+        printf("skip: neither %s (glmark2-data) nor %s (assimp-testmodels)\n", GLMARK, ASSIMP);
+        return 77;
+    }
+    RUN(cube_3ds_is_six_quads);
+    RUN(one_model_in_four_formats);
+    RUN(stl_shades_smoothly);
+    return sp_test_summary();
+}
