@@ -137,11 +137,20 @@ typedef struct sp_display {
     sp_nyquist nyquist;
 } sp_display;
 
-/* MIT Mark I, 64 lines (the default). */
+/* MIT Mark I, 64 lines, clean fringes (the default = preset "mark1"):
+ * nyquist single_sideband, reference_angle_deg =
+ * sp_display_centred_reference_deg (-9.1024 degrees). */
 void sp_display_default(sp_display *d);
 
-/* Presets: "mark1" (= default), "mark1-192", "mark2". */
+/* Presets: "mark1" (= default), "mark1-192", "mark2": single-sideband with
+ * the band centred (clean views); "mark1-seed", "mark1-192-seed",
+ * "mark2-seed": the same geometry with the seed's rule (nyquist seed,
+ * reference at 0 degrees: what the seed computed; the twin overlaps). */
 sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name);
+
+/* The reference angle (degrees) that centres the single-sideband band on
+ * the hologram normal: -asin(lambda / (4 pitch)); 0 if lambda >= 4 pitch. */
+double sp_display_centred_reference_deg(const sp_display *d);
 
 /* Set one key from text, as from --set KEY=VALUE.  Unknown keys and
  * unparsable values are SP_ERR_INVALID naming the key.  The key "preset"

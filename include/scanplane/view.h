@@ -33,15 +33,23 @@ typedef struct sp_view_opts {
     double x_min_mm;   /* focus-plane span of the columns; x_min == x_max:  */
     double x_max_mm;   /* auto (the hologram as seen from the pupil centre,
                           widened by the defocus blur of its edges)          */
-    int virtual_only;  /* nonzero: keep only fringe frequencies
+    int virtual_only;  /* 1: keep only fringe frequencies
                           16 / (samples pitch) < f < 1 / (2 pitch), i.e.
                           light diffracted to sin(alpha) > sin(theta): the
                           virtual-image term when the fringe obeys the
                           single-sideband Nyquist policy; the small guard
                           band removes the aperture-limited zero order
-                          (docs/view.md)                                     */
+                          (docs/view.md).  0: keep all the light (twin,
+                          zero order, aliases).  SP_VIEW_AUTO (the
+                          default): 1 when the display is single-sideband
+                          (the filter then leaves the image alone), 0 for
+                          the seed's rule (where it cannot separate them) */
 } sp_view_opts;
 
+#define SP_VIEW_AUTO (-1)
+
+/* eye (0, viewer distance), focus 0, pupil 3 mm, auto columns and span,
+ * virtual_only SP_VIEW_AUTO. */
 void sp_view_opts_default(sp_view_opts *o);
 
 /* One eye image plus its scale. */
@@ -53,10 +61,17 @@ typedef struct sp_view_image {
     double x_min_mm;     /* column c is centred at                          */
     double x_max_mm;     /*   x_min + (c + 0.5) (x_max - x_min) / cols      */
     double focus_mm, eye_x_mm, eye_z_mm, pupil_mm;
-    int virtual_only;
+    int virtual_only;    /* the filter as applied (0 or 1; AUTO resolved)   */
     int pupil_samples;   /* sampling used (for the record)                  */
     double pupil_step_mm;
     double band_lo, band_hi; /* direction sines propagated to the pupil     */
+    int twin_visible;    /* 1 when the twin image reaches this eye: always
+                            for a seed-rule fringe (its twin shares the
+                            image's band, filtered or not); for a
+                            single-sideband one when unfiltered and the
+                            twin's directions [sin theta - lambda/(2 pitch),
+                            sin theta] meet those from the hologram to the
+                            pupil                                           */
 } sp_view_image;
 
 /* Frees im->data and zeroes *im; accepts NULL or a zeroed struct. */

@@ -245,6 +245,10 @@ int sp_cmd_render(int argc, char **argv)
         return sp_cli_error(ctx);
     }
     const sp_display *d = &c.display;
+    if (ra.view && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+        sp_warn(ctx, "render: the display uses nyquist: seed (both sidebands): the twin image "
+                "overlaps the virtual image in every view; the default display (preset mark1) "
+                "gives the image alone");
     float *fr = malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
     if (!fr) {
         sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a %d x %d frame", d->scanplanes,

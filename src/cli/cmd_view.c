@@ -11,8 +11,10 @@ static const char HELP[] =
     "Simulate what an eye sees when the fringe file FRINGE (.npy, .png or .raw with\n"
     "its sidecar, as written by `scanplane fringe`) is lit by its reference wave:\n"
     "exact angular-spectrum propagation of each line to the pupil, a lens focused\n"
-    "on the plane z = FOCUS, one image row per scanplane.  Twin image, zero order\n"
-    "and aliased light are shown unless --virtual-only.\n"
+    "on the plane z = FOCUS, one image row per scanplane.  A single-sideband\n"
+    "fringe (the default display, preset mark1) is shown filtered to the virtual\n"
+    "image alone; a fringe made with the seed's rule (nyquist: seed, e.g. preset\n"
+    "mark1-seed) shows its twin image too, and the view says so.\n"
     "\n"
     "  -o PATH            output, by extension (repeatable; default view.png):\n"
     "                     .npy  float32 intensity, rows = scanplanes, columns =\n"
@@ -32,7 +34,11 @@ static const char HELP[] =
     "  --virtual-only     keep only fringe frequencies f > 16 cycles per line\n"
     "                     (light diffracted to sin a > sin theta): the virtual\n"
     "                     image alone when the fringe used nyquist:\n"
-    "                     single_sideband (no twin, no zero order)\n"
+    "                     single_sideband (no twin, no zero order); the default\n"
+    "                     for such fringes (their sidecar records the display)\n"
+    "  --no-virtual-only  keep all the light: twin, zero order, aliases (the\n"
+    "                     default for nyquist: seed fringes, which the filter\n"
+    "                     cannot separate)\n"
     "  --sweep N          N eyes evenly across the view zone (pupil inside it)\n"
     "  --focus-sweep Z0:Z1:N  N focus depths from Z0 to Z1\n"
     "                     sweeps write <stem>.gif (looping) and <stem>_NNN.png\n"
@@ -91,8 +97,8 @@ static int parse_focus_sweep(const char *s, view_args *v)
 static int view_arg(view_args *v, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];
-    if (!strcmp(a, "--virtual-only")) {
-        v->o.virtual_only = 1;
+    if (!strcmp(a, "--virtual-only") || !strcmp(a, "--no-virtual-only")) {
+        v->o.virtual_only = a[2] != 'n';
         return 1;
     }
     static const char *valued[] = {"-o", "--eye", "--focus", "--pupil", "--columns",
@@ -187,6 +193,26 @@ static void output_stem(const view_args *v, char *stem, size_t n)
         *dot = '\0';
 }
 
+/* "Where a twin is present, the viewer says so": once per run. */
+static void note_twin(const sp_cli_common *c, const view_args *v, const sp_view_image *ims,
+                      int n)
+{
+    int twin = 0;
+    for (int i = 0; i < n; i++)
+        twin |= ims[i].twin_visible;
+    if (!twin || (v->o.virtual_only == 1 && c->display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND))
+        return; /* none, or the --virtual-only warning has said it */
+    if (c->display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+        sp_warn(&c->ctx, "view: %s was computed with nyquist: seed (both sidebands): its twin "
+                "image overlaps the virtual image and shows as a ghost of every edge, focused "
+                "in front of the hologram; the default display (preset mark1: single_sideband, "
+                "centred reference) computes fringes whose views show the image alone",
+                v->fringe);
+    else
+        sp_warn(&c->ctx, "view: --no-virtual-only: the twin image reaches %s",
+                n > 1 ? "some of these eyes" : "this eye");
+}
+
 static int run_single(sp_cli_common *c, view_args *v, const float *frame)
 {
     sp_view_image im;
@@ -195,6 +221,7 @@ static int run_single(sp_cli_common *c, view_args *v, const float *frame)
         sp_view_image_free(&im);
         return sp_cli_error(ctx);
     }
+    note_twin(c, v, &im, 1);
     if (!v->nout)
         v->out[v->nout++] = "view.png";
     int rc = 0;
@@ -225,6 +252,8 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     int rc = 0;
     if (sp_view_sweep(ctx, &c->display, frame, &v->o, kind, from, to, n, ims))
         rc = sp_cli_error(ctx);
+    else
+        note_twin(c, v, ims, n);
     char stem[4000], path[4096];
     output_stem(v, stem, sizeof stem);
     double scale = 0; /* one scale for all frames, so brightness compares */
@@ -289,7 +318,7 @@ int sp_cmd_view(int argc, char **argv)
         free(frame);
         return 1;
     }
-    if (v.o.virtual_only && c.display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+    if (v.o.virtual_only == 1 && c.display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
         sp_warn(&c.ctx, "view: --virtual-only on a fringe made with nyquist: seed: the twin "
                         "shares the virtual image's band, and eyes at sin a < sin theta "
                         "see nothing");

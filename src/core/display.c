@@ -7,6 +7,12 @@
  *   mark1-192  Mark I rebuilt with 192 lines, same line length.
  *   mark2      MIT Mark II, 144 lines x 262144 samples, ~150 mm wide image
  *              (pitch 150 mm / 262144 = 0.572 um), 75 mm tall.
+ * Each computes clean fringes: the single-sideband Nyquist band with the
+ * reference tilted to centre it on the hologram normal, so that the virtual
+ * image and its twin leave the hologram on opposite sides and every eye in
+ * the view zone can be shown the image alone.  `<preset>-seed` is the same
+ * geometry with the seed's fringe rule (both sidebands, reference at 0
+ * degrees: the twin overlaps the image), i.e. what the seed computed.
  */
 #include "core/yaml.h"
 
@@ -15,7 +21,8 @@
 #include <string.h>
 #include <stddef.h>
 
-void sp_display_default(sp_display *d)
+/* The seed's Mark I geometry and fringe rule (preset mark1-seed). */
+static void mark1_seed(sp_display *d)
 {
     d->scanplanes = 64;
     d->samples = 32768;
@@ -30,25 +37,63 @@ void sp_display_default(sp_display *d)
     d->nyquist = SP_NYQUIST_SEED;
 }
 
-sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name)
+double sp_display_centred_reference_deg(const sp_display *d)
 {
-    if (!strcmp(name, "mark1")) {
-        sp_display_default(d);
-    } else if (!strcmp(name, "mark1-192")) {
-        sp_display_default(d);
+    /* single-sideband band s in [sin theta, sin theta + lambda / (2 pitch)]
+     * centred on s = 0: sin theta = -lambda / (4 pitch) */
+    double s = sp_display_lambda_mm(d) / (4.0 * d->pitch_mm);
+    return s < 1.0 ? -asin(s) * 180.0 / M_PI : 0.0;
+}
+
+/* Clean fringes: single sideband, band centred on the hologram normal. */
+static void single_sideband_centred(sp_display *d)
+{
+    d->nyquist = SP_NYQUIST_SINGLE_SIDEBAND;
+    d->reference_angle_deg = sp_display_centred_reference_deg(d);
+}
+
+void sp_display_default(sp_display *d)
+{
+    mark1_seed(d);
+    single_sideband_centred(d);
+}
+
+/* Geometry of a preset base name; 0 when unknown. */
+static int preset_geometry(sp_display *d, const char *base)
+{
+    mark1_seed(d);
+    if (!strcmp(base, "mark1"))
+        return 1;
+    if (!strcmp(base, "mark1-192")) {
         d->scanplanes = 192;
         d->scanplane_spacing_mm = 25.6 / 192.0;
-    } else if (!strcmp(name, "mark2")) {
-        sp_display_default(d);
+        return 1;
+    }
+    if (!strcmp(base, "mark2")) {
         d->scanplanes = 144;
         d->samples = 262144;
         d->pitch_mm = 150.0 / 262144.0;
         d->scanplane_spacing_mm = 75.0 / 144.0;
-    } else {
-        return sp_fail(ctx, SP_ERR_INVALID,
-                       "preset: unknown display preset '%s' (mark1, mark1-192, mark2)",
-                       name);
+        return 1;
     }
+    return 0;
+}
+
+#define PRESET_LIST "mark1, mark1-192, mark2, mark1-seed, mark1-192-seed, mark2-seed"
+
+sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name)
+{
+    char base[64];
+    size_t n = strlen(name);
+    int seed = n > 5 && !strcmp(name + n - 5, "-seed");
+    snprintf(base, sizeof base, "%.*s", (int)(seed ? n - 5 : n), name);
+    sp_display tmp;
+    if (n >= sizeof base || !preset_geometry(&tmp, base))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "preset: unknown display preset '%s' (" PRESET_LIST ")", name);
+    if (!seed)
+        single_sideband_centred(&tmp);
+    *d = tmp;
     return SP_OK;
 }
 
@@ -147,11 +192,36 @@ static sp_status set_number(sp_context *ctx, void *field, const display_key *k,
     return SP_OK;
 }
 
+/* 1 when the reference angle is the centred one for the current pitch and
+ * wavelength (as the presets set it). */
+static int reference_is_centred(const sp_display *d)
+{
+    double c = sp_display_centred_reference_deg(d);
+    return c != 0.0 && fabs(d->reference_angle_deg - c) <= 1e-12 * fabs(c);
+}
+
+static sp_status set_key(sp_context *ctx, sp_display *d, const char *key,
+                         const char *value);
+
 sp_status sp_display_set(sp_context *ctx, sp_display *d, const char *key,
                          const char *value)
 {
     if (!strcmp(key, "preset"))
         return sp_display_preset(ctx, d, value);
+    /* A centred reference follows pitch and wavelength, so that e.g.
+     * `preset: mark1` + `wavelength_nm: 532` stays centred; an explicit
+     * reference_angle_deg (any other value) is kept. */
+    int follow = (!strcmp(key, "pitch_mm") || !strcmp(key, "wavelength_nm")) &&
+                 reference_is_centred(d);
+    sp_status s = set_key(ctx, d, key, value);
+    if (!s && follow)
+        d->reference_angle_deg = sp_display_centred_reference_deg(d);
+    return s;
+}
+
+static sp_status set_key(sp_context *ctx, sp_display *d, const char *key,
+                         const char *value)
+{
     for (size_t i = 0; i < NKEYS; i++) {
         const display_key *k = &KEYS[i];
         if (strcmp(k->key, key))

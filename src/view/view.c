@@ -64,6 +64,7 @@ void sp_view_opts_default(sp_view_opts *o)
     o->eye_z_mm = 0.0;   /* display viewer distance */
     o->focus_mm = 0.0;   /* the hologram plane      */
     o->pupil_mm = 3.0;   /* a daylight human pupil  */
+    o->virtual_only = SP_VIEW_AUTO;
 }
 
 void sp_view_image_free(sp_view_image *im)
@@ -178,6 +179,24 @@ static sp_status choose_band(sp_context *ctx, const sp_display *d, spv_geom *g)
     return SP_OK;
 }
 
+/* Whether the twin O* R^2 reaches the pupil (sp_view_image.twin_visible).
+ * Its directions are the image's reflected about the reference, 2 sin theta
+ * - s: for the seed band [sin theta - h, sin theta + h] (h = lambda / (2
+ * pitch)) the same band, which the filter cannot split; for the single
+ * sideband [sin theta - h, sin theta], removed by the filter. */
+static int twin_reaches_eye(const sp_display *d, const spv_geom *g)
+{
+    if (d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+        return 1;
+    if (g->virtual_only)
+        return 0;
+    double hlo, hhi, r = 0.5 * g->pupil;
+    sp_display_extent(d, &hlo, &hhi);
+    double eye_lo = dir_sine(g->xe - r - hhi, g->ze), eye_hi = dir_sine(g->xe + r - hlo, g->ze);
+    double h = g->lambda / (2.0 * g->pitch);
+    return eye_lo < g->sin_theta && eye_hi > g->sin_theta - h;
+}
+
 sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
                         spv_geom *g)
 {
@@ -199,7 +218,10 @@ sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts
     g->zf = o->focus_mm;
     g->pupil = o->pupil_mm;
     g->lprime = g->ze - g->zf;
-    g->virtual_only = o->virtual_only != 0;
+    g->virtual_only = o->virtual_only == SP_VIEW_AUTO
+                          ? d->nyquist == SP_NYQUIST_SINGLE_SIDEBAND
+                          : o->virtual_only != 0;
+    g->twin_visible = twin_reaches_eye(d, g);
     g->x_first = sp_display_sample_x(d, 0);
     choose_columns(d, o, g);
     return choose_band(ctx, d, g);
@@ -465,6 +487,7 @@ static void fill_image_record(const spv_geom *g, sp_view_image *out)
     out->eye_z_mm = g->ze;
     out->pupil_mm = g->pupil;
     out->virtual_only = g->virtual_only;
+    out->twin_visible = g->twin_visible;
     out->pupil_samples = g->P;
     out->pupil_step_mm = g->dp;
     out->band_lo = g->s_lo;

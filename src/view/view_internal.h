@@ -18,7 +18,8 @@ typedef struct spv_geom {
     int N, rows;          /* samples per line, lines                         */
     double pitch, lambda, k, sin_theta, a_ref, x_first; /* mm, rad/mm       */
     double xe, ze, zf, pupil, lprime; /* eye, focus; lprime = ze - zf (mm)  */
-    int virtual_only;
+    int virtual_only;     /* resolved: 0 or 1                                */
+    int twin_visible;     /* see sp_view_image                               */
     double xf_lo, xf_hi;  /* focus-plane span of the columns (mm)            */
     int cols;
     double s_lo, s_hi;    /* band of direction sines propagated              */

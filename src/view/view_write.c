@@ -85,6 +85,7 @@ static sp_status write_sidecar(sp_context *ctx, const sp_display *d, const sp_vi
             im->focus_mm, im->eye_x_mm, im->eye_z_mm);
     fprintf(f, "  \"pupil_mm\": %.17g,\n  \"virtual_only\": %s,\n", im->pupil_mm,
             im->virtual_only ? "true" : "false");
+    fprintf(f, "  \"twin_visible\": %s,\n", im->twin_visible ? "true" : "false");
     fprintf(f, "  \"wavelength_nm\": %.17g,\n", d->wavelength_nm);
     fprintf(f, "  \"pupil_samples\": %d,\n  \"pupil_step_mm\": %.17g,\n", im->pupil_samples,
             im->pupil_step_mm);

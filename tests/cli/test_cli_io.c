@@ -115,7 +115,7 @@ TEST(fringe_closed_form)
 {
     sp_test_write("cli_io_cf.hiro", "0 0.2 -20 0.7 1.5\n0 -0.1 -30 0 1 1 -0.5 0.3\n");
     CHECK(run("fringe cli_io_cf.hiro -o cli_io_cf.npy --set scanplanes=2 --set samples=2048 "
-              "--set reference_angle_deg=3 --threads 1 --backend reference -q") == 0);
+              "--set preset=mark1-seed --set reference_angle_deg=3 --threads 1 --backend reference -q") == 0);
     sp_context ctx;
     sp_context_init(&ctx);
     float *v = NULL;

@@ -126,6 +126,8 @@ TEST(emitter_range_is_clipped_nyquist)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     sp_emitter e = sp_emitter_make(2.0, -10.0, 1, 0);
     double lo, hi, a, b, h0, h1;
     CHECK(sp_emitter_range(&d, &e, &lo, &hi));

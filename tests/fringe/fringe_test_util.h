@@ -16,6 +16,7 @@ static inline sp_display ft_display(int samples, double theta_deg)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
     d.samples = samples;
     d.scanplanes = 4;
     d.reference_angle_deg = theta_deg;

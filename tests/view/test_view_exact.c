@@ -37,6 +37,7 @@ TEST(pupil_field_matches_rayleigh_sommerfeld)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
     d.samples = 4096;
     d.scanplanes = 1;
     d.reference_angle_deg = 3.0;
@@ -73,6 +74,8 @@ TEST(bad_input_is_an_error)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     d.samples = 1024;
     d.scanplanes = 1;
     float t[1024] = {0};
@@ -97,6 +100,8 @@ TEST(bad_input_is_an_error)
     sp_view_image_free(&im);
     sp_view_image_free(NULL);
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     double lo, hi;
     CHECK(sp_view_zone(&ctx, &d, 0, 3.0, &lo, &hi) == SP_OK);
     CHECK_NEAR(hi, 600.0 * tan(asin(0.6328e-3 / 2e-3)) - 1.5, 1e-9);

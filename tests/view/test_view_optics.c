@@ -8,6 +8,8 @@ static sp_context ctx;
 static void small_display(sp_display *d, int samples, int lines)
 {
     sp_display_default(d);
+    d->nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d->reference_angle_deg = 0.0;
     d->samples = samples;
     d->scanplanes = lines;
 }

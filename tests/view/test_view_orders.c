@@ -17,6 +17,8 @@ TEST(zero_order_of_full_fringe)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     d.samples = 8192;
     d.scanplanes = 1;
     d.intensity = SP_INTENSITY_FULL;
@@ -60,6 +62,8 @@ TEST(aliasing_is_shown)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     d.samples = 8192;
     d.scanplanes = 1;
     vt_point p = vt_pt(0.0, -5.0, 1.0), q = p;

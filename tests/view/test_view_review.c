@@ -13,6 +13,8 @@ static sp_context ctx;
 static void small(sp_display *d)
 {
     sp_display_default(d);
+    d->nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d->reference_angle_deg = 0.0;
     d->samples = 4096;
     d->scanplanes = 3;
 }
@@ -113,7 +115,7 @@ TEST(cli_eye_z_and_plain_display)
     CHECK(j != NULL);
     if (j) {
         fprintf(j, "{\"display\": {\"samples\": 4096, \"scanplanes\": 3, "
-                   "\"wavelength_nm\": 532}}\n");
+                   "\"wavelength_nm\": 532, \"preset\": \"mark1-seed\"}}\n");
         fclose(j);
     }
     snprintf(cmd, sizeof cmd, "'%s' view '%s/fr.npy' -q --focus -30 -o '%s/v.npy'", cli, dir,

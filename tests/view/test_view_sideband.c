@@ -24,6 +24,7 @@ TEST(twin_and_virtual_only)
     d.samples = 8192;
     d.scanplanes = 1;
     d.nyquist = SP_NYQUIST_SINGLE_SIDEBAND;
+    d.reference_angle_deg = 0.0; /* untilted: the band is sin(a) in [0, lambda/2p] */
     vt_point p = vt_pt(-0.5, -40.0, 1.0);
     float *t = calloc((size_t)d.samples, sizeof *t);
     vt_fringe_line(&d, &p, 1, t);
@@ -31,6 +32,7 @@ TEST(twin_and_virtual_only)
     sp_view_opts_default(&o);
     sp_view_image im[4];
     /* left eye focused on the twin, with and without the filter */
+    o.virtual_only = 0; /* not the default for a single-sideband fringe */
     o.eye_x_mm = -30.0;
     o.focus_mm = -p.z;
     CHECK(sp_view_render(&ctx, &d, t, &o, &im[0]) == SP_OK);
@@ -66,6 +68,8 @@ TEST(mark1_line_length)
 {
     sp_display d;
     sp_display_default(&d);
+    d.nyquist = SP_NYQUIST_SEED; /* the seed's rule (preset mark1-seed) */
+    d.reference_angle_deg = 0.0;
     d.scanplanes = 3;
     vt_point p = vt_pt(-3.7, -80.0, 1.0);
     const vt_point *lines[3] = {NULL, &p, NULL};
