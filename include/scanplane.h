@@ -31,9 +31,44 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#ifdef __cplusplus
-extern "C" {
+/*
+ * The public API.  libscanplane is compiled with -fvisibility=hidden: the
+ * shared library exports exactly the functions and variables declared
+ * between SP_BEGIN_DECLS and SP_END_DECLS in the installed headers
+ * (include/scanplane.h, include/scanplane/<stage>.h), with C linkage for
+ * C++ callers.  A new public header wraps its declarations in the pair; a
+ * function declared in a private header (src/) stays internal.  SP_API
+ * exports one declaration outside such a block.  tests/install/
+ * check_exports.py holds the exported symbols equal to the declared ones.
+ */
+#if defined(__GNUC__)
+#define SP_API __attribute__((visibility("default")))
+#define SP_VISIBILITY_PUSH_ _Pragma("GCC visibility push(default)")
+#define SP_VISIBILITY_POP_ _Pragma("GCC visibility pop")
+#else
+#define SP_API
+#define SP_VISIBILITY_PUSH_
+#define SP_VISIBILITY_POP_
 #endif
+#ifdef __cplusplus
+#define SP_BEGIN_DECLS SP_VISIBILITY_PUSH_ extern "C" {
+#define SP_END_DECLS } SP_VISIBILITY_POP_
+#else
+#define SP_BEGIN_DECLS SP_VISIBILITY_PUSH_
+#define SP_END_DECLS SP_VISIBILITY_POP_
+#endif
+
+/* The library's version, as "MAJOR.MINOR.PATCH" (SP_VERSION_STRING when the
+ * program was compiled; sp_version() for the library actually loaded). */
+#define SP_VERSION_MAJOR 0
+#define SP_VERSION_MINOR 1
+#define SP_VERSION_PATCH 0
+#define SP_VERSION_STRING "0.1.0"
+
+SP_BEGIN_DECLS
+
+/* The version of the loaded library, "MAJOR.MINOR.PATCH"; static storage. */
+const char *sp_version(void);
 
 /* ------------------------------------------------------------------ */
 /* Status and context                                                  */
@@ -363,9 +398,7 @@ sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
                           const sp_pointset *ps, float *frame);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 
 /* Stage interfaces, one header each (input -> output in its first comment). */
 #include "scanplane/encode.h"  /* fringe frames -> npy / png / raw + sidecar */

@@ -13,9 +13,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 /* Options of the quantised encodings (raw and png). */
 typedef struct sp_encode_opts {
@@ -98,7 +96,5 @@ sp_status sp_atomic_open(sp_context *ctx, sp_atomic_file *a, const char *path);
 /* ...then fclose + rename over path (commit != 0) or remove the temp file. */
 sp_status sp_atomic_close(sp_context *ctx, sp_atomic_file *a, int commit);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

@@ -41,9 +41,7 @@
 #include "../scanplane.h"
 #include "scene.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_occlude_opts {
     int backface_cull;     /* 0 (default): every polygon's edges give points.
@@ -194,7 +192,5 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                            const sp_occlude_opts *o, sp_pointset *out,
                            sp_occlude_stats *stats);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

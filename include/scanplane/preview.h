@@ -30,9 +30,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_preview_camera {
     int width, height;
@@ -66,7 +64,5 @@ sp_status sp_preview_write_png(sp_context *ctx, const sp_scene *sc,
                                const sp_scene_view *v, int frame,
                                const char *path);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

@@ -13,9 +13,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_vec3 {
     double x, y, z;
@@ -221,7 +219,5 @@ sp_status sp_mesh_torus(sp_context *ctx, double major, double minor,
 sp_status sp_mesh_revolve(sp_context *ctx, const double *r, const double *y,
                           int n, int segments, sp_mesh *out);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

@@ -18,9 +18,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_view_opts {
     double eye_x_mm;   /* pupil centre x (default 0)                        */
@@ -138,7 +136,5 @@ sp_status sp_view_write_gif(sp_context *ctx, const sp_display *d,
                             const sp_view_image *ims, int n, const char *path,
                             double scale, double gamma, int delay_cs);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

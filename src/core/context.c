@@ -64,3 +64,5 @@ int sp_context_threads(const sp_context *ctx)
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (int)n : 1;
 }
+
+const char *sp_version(void) { return SP_VERSION_STRING; }
