@@ -89,9 +89,14 @@ sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name)
     int seed = n > 5 && !strcmp(name + n - 5, "-seed");
     snprintf(base, sizeof base, "%.*s", (int)(seed ? n - 5 : n), name);
     sp_display tmp;
-    if (n >= sizeof base || !preset_geometry(&tmp, base))
+    if (n >= sizeof base || !preset_geometry(&tmp, base)) {
+        static const char *const known[] = {"mark1", "mark1-192", "mark2", "mark1-seed",
+                                            "mark1-192-seed", "mark2-seed", NULL};
+        char hint[160];
+        sp_did_you_mean(name, known, NULL, hint, sizeof hint);
         return sp_fail(ctx, SP_ERR_INVALID,
-                       "preset: unknown display preset '%s' (" PRESET_LIST ")", name);
+                       "preset: unknown display preset '%s'%s (" PRESET_LIST ")", name, hint);
+    }
     if (!seed)
         single_sideband_centred(&tmp);
     *d = tmp;

@@ -87,6 +87,10 @@ TEST(unknown_presets_list_the_known_ones)
         CHECK_MSG(strstr(ctx.error, bad[i]) && strstr(ctx.error, "mark1-seed"), "%s",
                   ctx.error);
     }
+    CHECK(sp_display_preset(&ctx, &d, "mark1_seed") == SP_ERR_INVALID);
+    CHECK_MSG(strstr(ctx.error, "did you mean 'mark1-seed'"), "%s", ctx.error);
+    CHECK(sp_display_preset(&ctx, &d, "mark-2") == SP_ERR_INVALID);
+    CHECK_MSG(strstr(ctx.error, "did you mean 'mark2'"), "%s", ctx.error);
     sp_display e;
     sp_display_default(&e);
     CHECK(same_display(&d, &e)); /* a refused preset changes nothing */
