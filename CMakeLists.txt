@@ -89,6 +89,7 @@ sp_stage(scene   DEPS PkgConfig::ASSIMP PkgConfig::FYAML)
 sp_stage(preview)
 sp_stage(occlude DIRS slice occlude DEPS OpenMP::OpenMP_C)
 sp_stage(view    DEPS PkgConfig::FFTW PkgConfig::GIF OpenMP::OpenMP_C)
+sp_stage(flat)
 # The hot loop is built at -O3 whatever the build type; the vector width is
 # picked at run time inside the kernel (target_clones), not by -march.
 target_compile_options(sp_fringe PRIVATE -O3 -fno-math-errno)

@@ -406,5 +406,6 @@ SP_END_DECLS
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
+#include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
 
 #endif /* SCANPLANE_H */
