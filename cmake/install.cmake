@@ -4,6 +4,7 @@
 #   INCLUDEDIR/scanplane.h, INCLUDEDIR/scanplane/*.h
 #   LIBDIR/pkgconfig/scanplane.pc      pkg-config
 #   LIBDIR/cmake/Scanplane/            find_package(Scanplane)
+#   SP_PYTHON_DIR/scanplane/           the Python package (ctypes)
 
 install(TARGETS scanplane RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS scanplane_shared EXPORT ScanplaneTargets
@@ -69,3 +70,37 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/ScanplaneConfigVersio
 install(FILES ${CMAKE_BINARY_DIR}/cmake/ScanplaneConfig.cmake
               ${CMAKE_BINARY_DIR}/cmake/ScanplaneConfigVersion.cmake
         DESTINATION ${SP_CMAKE_DIR})
+
+# --- Python package (docs/python.md) -----------------------------------------
+# Where Debian's /usr/bin/python3 looks without PYTHONPATH: for the prefix
+# /usr, lib/python3/dist-packages; for any other prefix,
+# lib/python3.X/dist-packages (Debian's python3 searches
+# /usr/local/lib/python3.X/dist-packages; elsewhere put that folder on
+# PYTHONPATH).  Override with -DSP_PYTHON_DIR=DIR (relative to the prefix).
+if(NOT DEFINED SP_PYTHON_DIR)
+  set(sp_pydir lib/python3/dist-packages)
+  if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr" AND EXISTS /usr/bin/python3)
+    execute_process(COMMAND /usr/bin/python3 -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                    OUTPUT_VARIABLE sp_pyver OUTPUT_STRIP_TRAILING_WHITESPACE
+                    RESULT_VARIABLE sp_pyrc)
+    if(sp_pyrc EQUAL 0 AND sp_pyver MATCHES "^3\\.[0-9]+$")
+      set(sp_pydir lib/python${sp_pyver}/dist-packages)
+    endif()
+  endif()
+  set(SP_PYTHON_DIR ${sp_pydir} CACHE STRING
+      "Python package folder, relative to the install prefix (docs/python.md)")
+endif()
+# The package finds the library relative to itself (so that --prefix at
+# install time works), else at the configured absolute path.
+set(sp_lib_file libscanplane.so.${PROJECT_VERSION_MAJOR})
+if(IS_ABSOLUTE "${SP_PYTHON_DIR}")
+  set(sp_pkg_dir "${SP_PYTHON_DIR}/scanplane")
+else()
+  set(sp_pkg_dir "/PREFIX/${SP_PYTHON_DIR}/scanplane")
+endif()
+file(RELATIVE_PATH SP_PY_LIB_RELATIVE "${sp_pkg_dir}" "/PREFIX/${CMAKE_INSTALL_LIBDIR}/${sp_lib_file}")
+set(SP_PY_LIB_ABSOLUTE "${CMAKE_INSTALL_FULL_LIBDIR}/${sp_lib_file}")
+configure_file(${CMAKE_SOURCE_DIR}/cmake/_paths.py.in ${CMAKE_BINARY_DIR}/python/_paths.py @ONLY)
+file(GLOB SP_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/scanplane/*.py)
+install(FILES ${SP_PY_SOURCES} ${CMAKE_BINARY_DIR}/python/_paths.py
+        DESTINATION ${SP_PYTHON_DIR}/scanplane)

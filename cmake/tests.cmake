@@ -13,3 +13,22 @@ if(SP_PYTHON3 AND SP_NM AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
                    --lib $<TARGET_FILE:scanplane_shared>)
   set_tests_properties(install/exports PROPERTIES LABELS quick ENVIRONMENT "${SP_TEST_ENV}")
 endif()
+
+# python/pytest: the Python package (python/scanplane) over the build tree's
+# libscanplane.so, with Debian's python3-numpy and python3-pytest.  Not in
+# the sanitizer build (an ASan library cannot be loaded into python3
+# without preloading the runtime).
+if(SP_PYTHON3 AND NOT SP_SANITIZE)
+  execute_process(COMMAND ${SP_PYTHON3} -c "import numpy, pytest"
+                  RESULT_VARIABLE sp_py_ok OUTPUT_QUIET ERROR_QUIET)
+  if(sp_py_ok EQUAL 0)
+    add_test(NAME python/pytest
+             COMMAND ${SP_PYTHON3} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_SOURCE_DIR}/tests/python)
+    set_tests_properties(python/pytest PROPERTIES LABELS quick ENVIRONMENT
+      "${SP_TEST_ENV};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;SCANPLANE_LIBRARY=$<TARGET_FILE:scanplane_shared>")
+  else()
+    message(STATUS "python3-numpy or python3-pytest missing: python/pytest not registered "
+                   "(scripts/install-deps.sh installs them)")
+  endif()
+endif()

@@ -4,10 +4,14 @@
 #   1. examples/link/example.c built through pkg-config, shared and static;
 #   2. the same program built through find_package(Scanplane), shared and
 #      static (examples/link/CMakeLists.txt);
-#   3. the installed program: scanplane --version, and its manual page.
+#   3. the Python package (tests/python, pytest through Debian's
+#      /usr/bin/python3) with nothing but the installed tree: PYTHONPATH =
+#      the installed package folder, the installed program on PATH;
+#   4. the installed program: scanplane --version, and its manual page.
 # usage: scripts/test-install.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+root=$(pwd)
 build=$(cd "${1:-build}" && pwd)
 work="$build/install-test"
 prefix="$work/prefix"
@@ -53,6 +57,20 @@ ldd "$work/cmake/example" | grep -q "$libdir/libscanplane.so.0" ||
 "$work/cmake/example_static" >/dev/null || fail "find_package example (static)"
 say "find_package(Scanplane): shared and static example programs ok"
 
-# 3. The program.
+# 3. Python.
+pydir=$(dirname "$(find "$prefix" -name __init__.py -path '*/scanplane/__init__.py')")
+pydir=$(dirname "$pydir")
+loaded=$(cd "$work" && env -u SCANPLANE_LIBRARY PYTHONPATH="$pydir" /usr/bin/python3 -c \
+  'import scanplane, scanplane._lib as l; print(l.lib._name, scanplane.__file__)')
+case "$loaded" in
+  "$libdir/"*" $pydir/scanplane/__init__.py") ;;
+  *) fail "the installed Python package loaded: $loaded" ;;
+esac
+(cd "$work" && env -u SCANPLANE_LIBRARY -u SP_CLI PYTHONPATH="$pydir" PATH="$prefix/bin:$PATH" \
+   /usr/bin/python3 -m pytest -q -p no:cacheprovider "$root/tests/python") ||
+  fail "pytest against the installed package"
+say "Python package under $pydir ok"
+
+# 4. The program.
 "$prefix/bin/scanplane" --version | grep -q '^scanplane ' || fail "scanplane --version"
 say "installed tree under $prefix ok"
