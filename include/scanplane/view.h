@@ -132,9 +132,27 @@ sp_status sp_view_sweep(sp_context *ctx, const sp_display *d,
 int sp_view_row_repeat(const sp_display *d, const sp_view_image *im);
 
 /*
+ * Tone mapping of the 8-bit outputs: grey = (I / white)^(1/gamma), clipped
+ * to [0, 1].  The default ("auto", docs/view.md "Tone"): white = the 99th
+ * percentile of the intensities above 1/1000 of the largest (the lit
+ * pixels: one bright speckle or glint does not darken the rest) and gamma
+ * 2.2, so the object shows; a few percent of its brightest speckle clip.
+ * The old linear mapping is white = the maximum, gamma 1.
+ */
+#define SP_VIEW_WHITE_AUTO (-1.0)     /* scale argument: the auto white    */
+#define SP_VIEW_GAMMA_AUTO 2.2        /* gamma of the auto tone            */
+#define SP_VIEW_WHITE_PERCENTILE 99.0 /* of the lit pixels                 */
+#define SP_VIEW_LIT_FRACTION 1e-3     /* lit: above this share of the max   */
+
+/* The auto white over n images (one scale for a whole sweep, so that
+ * brightness compares); 0 for all-black images. */
+double sp_view_auto_white(const sp_view_image *ims, int n);
+
+/*
  * Write im to path by extension: .npy (float32 rows x cols, as computed) or
- * .png (8-bit, intensity / scale, gamma 1/gamma applied, rows repeated by
- * sp_view_row_repeat); scale <= 0 means the image maximum.  Both also write
+ * .png (8-bit, (intensity / scale)^(1/gamma), rows repeated by
+ * sp_view_row_repeat); scale SP_VIEW_WHITE_AUTO (any negative value) means
+ * sp_view_auto_white, 0 the image maximum (linear).  Both also write
  * the sidecar <stem>.json (scale, source, display; see docs/view.md).
  * Atomic: nothing that looks complete is left on failure.
  */
@@ -144,8 +162,9 @@ sp_status sp_view_write(sp_context *ctx, const sp_display *d,
 
 /*
  * An animated GIF (looping, NETSCAPE2.0) of n images of equal size, 8-bit
- * grey, one common scale (the largest maximum; scale <= 0) and gamma, each
- * frame shown delay_cs hundredths of a second.  Atomic.
+ * grey, one common scale (SP_VIEW_WHITE_AUTO: the auto white over all
+ * frames; 0: the largest maximum) and gamma, each frame shown delay_cs
+ * hundredths of a second.  Atomic.
  */
 sp_status sp_view_write_gif(sp_context *ctx, const sp_display *d,
                             const sp_view_image *ims, int n, const char *path,

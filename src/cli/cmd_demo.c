@@ -99,7 +99,7 @@ static sp_status build_scene(const sp_display *d, sp_pointset *ps)
 }
 
 /* What an eye at the view-zone centre sees, focused at the F's mean depth
- * (z = -60 mm), gamma 2 so that the fainter points show. */
+ * (z = -60 mm), the default tone (auto white, gamma 2.2) so that the fainter points show. */
 static sp_status write_view(sp_context *ctx, const sp_display *d, const float *frame,
                             const char *path)
 {
@@ -109,7 +109,7 @@ static sp_status write_view(sp_context *ctx, const sp_display *d, const float *f
     sp_view_image im;
     sp_status s = sp_view_render(ctx, d, frame, &vo, &im);
     if (!s)
-        s = sp_view_write(ctx, d, &im, path, 0.0, 2.0, "demo");
+        s = sp_view_write(ctx, d, &im, path, SP_VIEW_WHITE_AUTO, SP_VIEW_GAMMA_AUTO, "demo");
     sp_view_image_free(&im);
     return s;
 }

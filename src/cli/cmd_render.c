@@ -115,7 +115,8 @@ static sp_status write_view_sweep(sp_context *ctx, const sp_display *d, const fl
         return sp_fail(ctx, SP_ERR_NOMEM, "view sweep: out of memory");
     st = sp_view_sweep(ctx, d, fr, &vo, SP_SWEEP_EYE, lo, hi, count, ims);
     if (!st)
-        st = sp_view_write_gif(ctx, d, ims, count, path, 0.0, 2.2, 25);
+        st = sp_view_write_gif(ctx, d, ims, count, path, SP_VIEW_WHITE_AUTO, SP_VIEW_GAMMA_AUTO,
+                               25);
     for (int k = 0; k < count; k++)
         sp_view_image_free(&ims[k]);
     free(ims);

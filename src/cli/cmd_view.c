@@ -1,6 +1,7 @@
 /* cmd_view.c -- `scanplane view`: simulated eye views of a fringe file
  * (one view, an eye sweep across the view zone, or a focus sweep). */
 #include "cli/cli.h"
+#include "core/suggest.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -19,8 +20,8 @@ static const char HELP[] =
     "  -o PATH            output, by extension (repeatable; default view.png):\n"
     "                     .npy  float32 intensity, rows = scanplanes, columns =\n"
     "                           points across the focus plane\n"
-    "                     .png  8-bit, normalised to the maximum, rows repeated\n"
-    "                           so the aspect matches the display\n"
+    "                     .png  8-bit (see --tone), rows repeated so the\n"
+    "                           aspect matches the display\n"
     "                     each also writes <stem>.json (x_min_mm, x_max_mm,\n"
     "                     focus_mm, eye_x_mm, eye_z_mm, pupil_mm, ...)\n"
     "  --eye X[,Z]        pupil centre in mm (default 0, viewer_distance_mm)\n"
@@ -45,7 +46,13 @@ static const char HELP[] =
     "                     frames (+ .json), stem from the first -o (default\n"
     "                     view); each -o FILE.npy adds FILE_NNN.npy frames\n"
     "  --delay CS         GIF frame time, 1/100 s (default 8)\n"
-    "  --gamma G          PNG/GIF tone: (I / max)^(1/G) (default 1: linear)\n"
+    "  --tone auto|linear PNG/GIF grey = (I / white)^(1/gamma):\n"
+    "                     auto (default): white = the 99th percentile of the lit\n"
+    "                       pixels (those above max/1000), gamma 2.2: shows the\n"
+    "                       object; its brightest speckle clips\n"
+    "                     linear: white = the maximum, gamma 1 (the .npy always\n"
+    "                       holds the linear intensities)\n"
+    "  --gamma G          override the tone's gamma\n"
     "%s";
 
 typedef struct view_args {
@@ -57,7 +64,8 @@ typedef struct view_args {
     double fz0, fz1;         /* focus sweep                */
     int fn;
     int delay;
-    double gamma;
+    double gamma;            /* 0: the tone's own          */
+    int linear;              /* --tone linear              */
 } view_args;
 
 static int parse_double(const char *s, double *v)
@@ -102,7 +110,8 @@ static int view_arg(view_args *v, int argc, char **argv, int *i)
         return 1;
     }
     static const char *valued[] = {"-o", "--eye", "--focus", "--pupil", "--columns",
-                                   "--span", "--sweep", "--focus-sweep", "--delay", "--gamma"};
+                                   "--span", "--sweep", "--focus-sweep", "--delay", "--gamma",
+                                   "--tone"};
     int k = -1;
     for (int j = 0; j < (int)(sizeof valued / sizeof *valued); j++)
         if (!strcmp(a, valued[j]))
@@ -141,7 +150,17 @@ static int view_arg(view_args *v, int argc, char **argv, int *i)
     case 6: ok = parse_double(s, &x) && x >= 1 && x <= 10000; v->sweep = (int)x; break;
     case 7: ok = parse_focus_sweep(s, v); break;
     case 8: ok = parse_double(s, &x) && x >= 1 && x <= 65535; v->delay = (int)x; break;
-    default: ok = parse_double(s, &v->gamma) && v->gamma > 0; break;
+    case 9: ok = parse_double(s, &v->gamma) && v->gamma > 0; break;
+    default:
+        if (strcmp(s, "auto") && strcmp(s, "linear")) {
+            static const char *const tones[] = {"auto", "linear", NULL};
+            char hint[160];
+            sp_did_you_mean(s, tones, NULL, hint, sizeof hint);
+            return sp_cli_usage("view", "--tone: unknown tone '%s'%s (auto, linear)", s,
+                                hint), -1;
+        }
+        v->linear = s[0] == 'l';
+        break;
     }
     if (!ok)
         return sp_cli_usage("view", "bad value '%s' for %s", s, a), -1;
@@ -226,7 +245,8 @@ static int run_single(sp_cli_common *c, view_args *v, const float *frame)
         v->out[v->nout++] = "view.png";
     int rc = 0;
     for (int k = 0; !rc && k < v->nout; k++) {
-        if (sp_view_write(ctx, &c->display, &im, v->out[k], 0, v->gamma, v->fringe))
+        if (sp_view_write(ctx, &c->display, &im, v->out[k], v->linear ? 0 : SP_VIEW_WHITE_AUTO,
+                          v->gamma, v->fringe))
             rc = sp_cli_error(ctx);
         else if (!ctx->quiet)
             fprintf(stderr, "wrote %s\n", v->out[k]);
@@ -257,7 +277,9 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     char stem[4000], path[4096];
     output_stem(v, stem, sizeof stem);
     double scale = 0; /* one scale for all frames, so brightness compares */
-    for (int i = 0; !rc && i < n; i++)
+    if (!rc && !v->linear)
+        scale = sp_view_auto_white(ims, n);
+    for (int i = 0; !rc && v->linear && i < n; i++)
         for (size_t q = 0; q < (size_t)ims[i].rows * ims[i].cols; q++)
             scale = ims[i].data[q] > scale ? ims[i].data[q] : scale;
     for (int i = 0; !rc && i < n; i++) {
@@ -297,10 +319,11 @@ int sp_cmd_view(int argc, char **argv)
     memset(&v, 0, sizeof v);
     sp_view_opts_default(&v.o);
     v.delay = 8;
-    v.gamma = 1.0;
     int r = parse_args(&c, &v, argc, argv);
     if (r >= 0)
         return r;
+    if (!(v.gamma > 0))
+        v.gamma = v.linear ? 1.0 : SP_VIEW_GAMMA_AUTO;
     float *frame = NULL;
     int rows, cols;
     if (sp_fringe_read(&c.ctx, v.fringe, &frame, &rows, &cols, &c.display))

@@ -3,7 +3,8 @@
  * computed), .png (8-bit, normalised, rows repeated for the aspect), the
  * sidecar <stem>.json with the scale of the columns, and animated GIFs
  * (giflib 5, grey palette, NETSCAPE2.0 loop, per-frame delay).  All through
- * the atomic writer of the io stage.
+ * the atomic writer of the io stage.  The default tone (auto white: the 99th
+ * percentile of the lit pixels, gamma 2.2) is chosen here (docs/view.md).
  */
 #include "view/view_internal.h"
 
@@ -31,6 +32,65 @@ static double image_max(const sp_view_image *im)
     for (size_t i = 0; i < (size_t)im->rows * im->cols; i++)
         m = fmax(m, im->data[i]);
     return m;
+}
+
+/* Index of the SP_VIEW_WHITE_PERCENTILE-th percentile among n sorted values. */
+static double floor_percentile(size_t n)
+{
+    double k = floor(SP_VIEW_WHITE_PERCENTILE / 100.0 * (double)(n ? n - 1 : 0));
+    return k < 0 ? 0 : k;
+}
+
+/* The k-th smallest of v[0..n-1] (0-based), reordering v: Wirth's
+ * quickselect (N. Wirth, "Algorithms + Data Structures = Programs", 1976),
+ * O(n) on average; signed indices, since j runs to -1. */
+static float select_kth(float *v, long n, long k)
+{
+    long l = 0, m = n - 1;
+    while (l < m) {
+        float x = v[k];
+        long i = l, j = m;
+        do {
+            while (v[i] < x)
+                i++;
+            while (x < v[j])
+                j--;
+            if (i <= j) {
+                float t = v[i];
+                v[i++] = v[j];
+                v[j--] = t;
+            }
+        } while (i <= j);
+        if (j < k)
+            l = i;
+        if (k < i)
+            m = j;
+    }
+    return v[k];
+}
+
+double sp_view_auto_white(const sp_view_image *ims, int n)
+{
+    double m = 0;
+    size_t total = 0;
+    for (int i = 0; i < n; i++) {
+        m = fmax(m, image_max(&ims[i]));
+        total += (size_t)ims[i].rows * ims[i].cols;
+    }
+    if (!(m > 0))
+        return 0.0;
+    float *lit = malloc(sizeof(float) * (total ? total : 1));
+    if (!lit)
+        return m; /* out of memory: the linear white, still a valid picture */
+    size_t nl = 0;
+    double floor = m * SP_VIEW_LIT_FRACTION;
+    for (int i = 0; i < n; i++)
+        for (size_t q = 0; q < (size_t)ims[i].rows * ims[i].cols; q++)
+            if (ims[i].data[q] > floor)
+                lit[nl++] = ims[i].data[q];
+    double w = nl ? select_kth(lit, (long)nl, (long)floor_percentile(nl)) : m;
+    free(lit);
+    return w > 0 ? w : m;
 }
 
 /* Grey level in [0, 1]: (I / scale)^(1/gamma), clamped. */
@@ -138,6 +198,8 @@ sp_status sp_view_write(sp_context *ctx, const sp_display *d, const sp_view_imag
         return sp_fail(ctx, SP_ERR_INVALID, "%s: empty view image", path ? path : "?");
     if (!(gamma > 0))
         gamma = 1.0;
+    if (scale < 0)
+        scale = sp_view_auto_white(im, 1);
     if (!(scale > 0))
         scale = image_max(im);
     sp_status s;
@@ -224,6 +286,8 @@ sp_status sp_view_write_gif(sp_context *ctx, const sp_display *d, const sp_view_
         return sp_fail(ctx, SP_ERR_RANGE, "%s: image too large for GIF", path);
     if (!(gamma > 0))
         gamma = 1.0;
+    if (scale < 0)
+        scale = sp_view_auto_white(ims, n);
     if (!(scale > 0))
         for (int i = 0; i < n; i++)
             scale = fmax(scale, image_max(&ims[i]));
