@@ -323,6 +323,15 @@ sp_status sp_display_validate(sp_context *ctx, const sp_display *d)
     return SP_OK;
 }
 
+/* The key named `key`, or NULL. */
+static const display_key *find_key(const char *key)
+{
+    for (size_t i = 0; i < NKEYS; i++)
+        if (!strcmp(KEYS[i].key, key))
+            return &KEYS[i];
+    return NULL;
+}
+
 sp_status sp_display_from_yaml(sp_context *ctx, sp_display *d,
                                struct fy_node *map, const char *path)
 {
@@ -331,7 +340,7 @@ sp_status sp_display_from_yaml(sp_context *ctx, sp_display *d,
                             "'display' must be a mapping of display keys");
     /* A preset is applied first, whatever its position, so that the other
      * keys of the same mapping override it. */
-    struct fy_node *preset = fy_node_mapping_lookup_by_string(map, "preset", -1);
+    struct fy_node *preset = sp_yaml_lookup(map, "preset");
     char val[256], key[128];
     if (preset) {
         sp_status s = sp_yaml_text(ctx, path, preset, "preset", val, sizeof val);
@@ -347,7 +356,14 @@ sp_status sp_display_from_yaml(sp_context *ctx, sp_display *d,
         if (!strcmp(key, "preset"))
             continue;
         struct fy_node *v = fy_node_pair_value(p);
-        sp_status s = sp_yaml_text(ctx, path, v, key, val, sizeof val);
+        const display_key *k = find_key(key);
+        /* numbers must be plain (the numeric kinds come first in key_kind) */
+        sp_status s = k && k->kind <= K_NONNEG
+                          ? sp_yaml_plain(ctx, path, v, key,
+                                          k->kind == K_INT ? "an integer" : "a number")
+                          : SP_OK;
+        if (!s)
+            s = sp_yaml_text(ctx, path, v, key, val, sizeof val);
         if (s)
             return s;
         s = sp_display_set(ctx, d, key, val);
@@ -368,7 +384,7 @@ sp_status sp_display_load(sp_context *ctx, sp_display *d, const char *path)
         return s;
     struct fy_node *root = fy_document_root(doc);
     struct fy_node *map = root && fy_node_is_mapping(root)
-                              ? fy_node_mapping_lookup_by_string(root, "display", -1)
+                              ? sp_yaml_lookup(root, "display")
                               : NULL;
     /* A bare mapping of display keys is accepted as well. */
     if (!map)

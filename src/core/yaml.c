@@ -1,8 +1,11 @@
 /*
- * yaml.c -- libfyaml helpers with located error messages.
+ * yaml.c -- libfyaml helpers with located error messages, and the only
+ * place where libfyaml parses a file: sp_yaml_load, behind the guard.
  */
 #include "core/yaml.h"
+#include "core/guard.h"
 #include "core/suggest.h"
+#include "core/textcheck.h"
 
 #include <errno.h>
 #include <math.h>
@@ -36,51 +39,241 @@ int sp_parse_long(const char *s, long *out)
     return 1;
 }
 
-/* The first error libfyaml collected, as "path:line:col: message". */
-static sp_status report_parse_error(sp_context *ctx, const char *path,
-                                    struct fy_diag *diag)
+/* ---- loading: checked bytes, a guarded probe, then the parse ----------
+
+   libfyaml 0.7.12 crashes in its parser cleanup on some small inputs and
+   loops forever on a '%' directive line holding a non-UTF-8 byte.  So a
+   file is read whole and bounded (yaml_file_mb), its characters are held to
+   what YAML allows (valid UTF-8, no NUL, no control characters: the known
+   crashes and the loop need such bytes), and then it is parsed twice:
+   first in the guarded worker (src/core/guard.h, limits yaml_cpu_s and
+   yaml_memory_mb), which builds the document, walks every node with every
+   accessor this code base uses and destroys it; only if that ended well is
+   the same buffer parsed again here, with the same code and configuration
+   (libfyaml is deterministic).  A parse error found by the worker comes
+   back as its located message and the document is never built here. */
+
+/* The first error libfyaml collected, as "path:line:col: message" (its
+ * diagnostics count lines and columns from 1 already). */
+static void parse_error_text(const char *path, struct fy_diag *diag, char *msg, size_t n)
 {
     void *it = NULL;
     struct fy_diag_error *e = diag ? fy_diag_errors_iterate(diag, &it) : NULL;
     if (e)
-        return sp_fail(ctx, SP_ERR_PARSE, "%s:%d:%d: YAML syntax error: %s",
-                       path, e->line + 1, e->column + 1,
-                       e->msg ? e->msg : "unknown");
-    return sp_fail(ctx, SP_ERR_PARSE, "%s: YAML syntax error", path);
+        snprintf(msg, n, "%s:%d:%d: YAML syntax error: %s", path, e->line, e->column,
+                 e->msg ? e->msg : "unknown");
+    else
+        snprintf(msg, n, "%s: YAML syntax error", path);
 }
 
-sp_status sp_yaml_load(sp_context *ctx, const char *path,
-                       struct fy_document **doc)
+/* Parse text[0..len) (a malloc'd copy owned by the document from here on).
+ * 0 and *doc, or -1 with the message in msg. */
+static int parse_buffer(const char *path, char *text, size_t len, struct fy_document **doc,
+                        char *msg, size_t n)
 {
-    *doc = NULL;
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
-        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open: %s", path,
-                       strerror(errno));
-    fclose(probe);
-
     struct fy_diag_cfg dcfg;
     fy_diag_cfg_default(&dcfg);
     dcfg.fp = NULL;
     dcfg.colorize = false;
     struct fy_diag *diag = fy_diag_create(&dcfg);
-    if (diag)
-        fy_diag_set_collect_errors(diag, true);
-
+    if (!diag) {
+        free(text);
+        snprintf(msg, n, "%s: out of memory for the YAML parser", path);
+        return -1;
+    }
+    fy_diag_set_collect_errors(diag, true);
     struct fy_parse_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
     cfg.diag = diag;
-    *doc = fy_document_build_from_file(&cfg, path);
-    sp_status s = SP_OK;
-    if (!*doc || fy_diag_got_error(diag)) {
-        s = report_parse_error(ctx, path, diag);
+    /* the document takes the buffer (freed with it, or by the parser when
+     * building fails) */
+    *doc = fy_document_build_from_malloc_string(&cfg, text, len);
+    int bad = !*doc || fy_diag_got_error(diag);
+    if (bad) {
+        parse_error_text(path, diag, msg, n);
         if (*doc)
             fy_document_destroy(*doc);
         *doc = NULL;
     }
     fy_diag_destroy(diag);
+    return bad ? -1 : 0;
+}
+
+/* Every node through every accessor the loaders use (the probe's walk). */
+static void touch_node(struct fy_node *n)
+{
+    if (!n)
+        return;
+    size_t len;
+    (void)fy_node_get_style(n);
+    (void)fy_node_get_tag(n, &len);
+    (void)fy_node_get_anchor(n);
+    int line, col;
+    if (fy_node_is_scalar(n) || fy_node_is_alias(n)) {
+        (void)fy_node_get_scalar(n, &len);
+        (void)fy_node_get_scalar0(n);
+        sp_yaml_where(n, &line, &col);
+    } else if (fy_node_is_mapping(n)) {
+        int count = fy_node_mapping_item_count(n);
+        for (int i = 0; i < count; i++)
+            (void)fy_node_mapping_get_by_index(n, i);
+        void *it = NULL;
+        struct fy_node_pair *p;
+        while ((p = fy_node_mapping_iterate(n, &it))) {
+            touch_node(fy_node_pair_key(p));
+            touch_node(fy_node_pair_value(p));
+        }
+        sp_yaml_where(n, &line, &col);
+    } else if (fy_node_is_sequence(n)) {
+        int count = fy_node_sequence_item_count(n);
+        for (int i = 0; i < count; i++)
+            (void)fy_node_sequence_get_by_index(n, i);
+        void *it = NULL;
+        struct fy_node *v;
+        while ((v = fy_node_sequence_iterate(n, &it)))
+            touch_node(v);
+        sp_yaml_where(n, &line, &col);
+    }
+}
+
+/* The probe job: in = path NUL text. */
+static int yaml_probe_job(const void *in, size_t n, sp_guard_buf *out, char *msg, size_t ms)
+{
+    const char *path = in;
+    size_t plen = strnlen(path, n);
+    if (plen == n)
+        return snprintf(msg, ms, "YAML probe: malformed request"), 1;
+    size_t len = n - plen - 1;
+    char *text = malloc(len + 1);
+    if (!text)
+        return snprintf(msg, ms, "%s: out of memory", path), 1;
+    memcpy(text, path + plen + 1, len);
+    text[len] = '\0';
+    struct fy_document *doc;
+    if (parse_buffer(path, text, len, &doc, msg, ms))
+        return 1;
+    touch_node(fy_document_root(doc));
+    fy_document_destroy(doc);
+    return 0;
+}
+
+/* What scanplane's files never need and the loaders do not handle: an
+ * alias, a tag, a key that is not a plain value.  Refused, located. */
+static sp_status check_simple(sp_context *ctx, const char *path, struct fy_node *n)
+{
+    if (!n)
+        return SP_OK;
+    size_t len = 0;
+    if (fy_node_is_alias(n))
+        return sp_yaml_fail(ctx, SP_ERR_UNSUPPORTED, path, n,
+                            "YAML aliases (*name) are not supported in scanplane files");
+    if (fy_node_get_tag(n, &len) && len)
+        return sp_yaml_fail(ctx, SP_ERR_UNSUPPORTED, path, n,
+                            "YAML tags (!name) are not supported in scanplane files");
+    void *it = NULL;
+    if (fy_node_is_mapping(n)) {
+        struct fy_node_pair *p;
+        while ((p = fy_node_mapping_iterate(n, &it))) {
+            struct fy_node *k = fy_node_pair_key(p);
+            if (k && !fy_node_is_scalar(k))
+                return sp_yaml_fail(ctx, SP_ERR_PARSE, path, k,
+                                    "a key must be a single word, not a list or a mapping");
+            sp_status s = check_simple(ctx, path, k);
+            if (!s)
+                s = check_simple(ctx, path, fy_node_pair_value(p));
+            if (s)
+                return s;
+        }
+    } else if (fy_node_is_sequence(n)) {
+        struct fy_node *v;
+        while ((v = fy_node_sequence_iterate(n, &it))) {
+            sp_status s = check_simple(ctx, path, v);
+            if (s)
+                return s;
+        }
+    }
+    return SP_OK;
+}
+
+/* Only blanks and comments: nothing to parse. */
+static int blank_text(const char *t, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (t[i] == '#') {
+            while (i < n && t[i] != '\n')
+                i++;
+        } else if (t[i] != ' ' && t[i] != '\t' && t[i] != '\r' && t[i] != '\n') {
+            return i == 0 && n >= 3 && !memcmp(t, "\xEF\xBB\xBF", 3) ? blank_text(t + 3, n - 3)
+                                                                   : 0;
+        }
+    }
+    return 1;
+}
+
+static sp_status probe(sp_context *ctx, const char *path, const char *text, size_t len)
+{
+    size_t plen = strlen(path);
+    char *req = malloc(plen + 1 + len);
+    if (!req)
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    memcpy(req, path, plen + 1);
+    memcpy(req + plen + 1, text, len);
+    sp_guard_spec spec = {"the YAML parser (libfyaml)", path,
+                          sp_limit(&ctx->limits, &ctx->limits.yaml_cpu_s),
+                          sp_limit(&ctx->limits, &ctx->limits.yaml_memory_mb), "yaml_cpu_s",
+                          "yaml_memory_mb", 0};
+    sp_guard_buf out = {NULL, 0, 0, 4096};
+    sp_status s = sp_guard_call(ctx, &spec, yaml_probe_job, req, plen + 1 + len, &out);
+    sp_guard_buf_free(&out);
+    free(req);
     return s;
+}
+
+sp_status sp_yaml_load(sp_context *ctx, const char *path, struct fy_document **doc)
+{
+    *doc = NULL;
+    char *text;
+    size_t len;
+    double mb = sp_limit(&ctx->limits, &ctx->limits.yaml_file_mb);
+    sp_status s = sp_read_file(ctx, path, (size_t)(mb * 1048576.0), "yaml_file_mb",
+                               SP_TEXT_YAML, "YAML/JSON file", &text, &len);
+    if (s)
+        return s;
+    if (blank_text(text, len)) {
+        free(text);
+        return sp_fail(ctx, SP_ERR_PARSE, "%s: the file is empty (%s)", path,
+                       len ? "only blanks and comments" : "0 bytes");
+    }
+    if ((s = probe(ctx, path, text, len))) {
+        free(text);
+        return s;
+    }
+    char msg[SP_ERROR_MAX];
+    if (parse_buffer(path, text, len, doc, msg, sizeof msg))
+        return sp_fail(ctx, SP_ERR_PARSE, "%s", msg);
+    if ((s = check_simple(ctx, path, fy_document_root(*doc)))) {
+        fy_document_destroy(*doc);
+        *doc = NULL;
+    }
+    return s;
+}
+
+struct fy_node *sp_yaml_lookup(struct fy_node *map, const char *key)
+{
+    if (!map || !fy_node_is_mapping(map))
+        return NULL;
+    size_t klen = strlen(key);
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(map, &it))) {
+        struct fy_node *k = fy_node_pair_key(p);
+        size_t len = 0;
+        const char *t = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : NULL;
+        if (t && len == klen && !memcmp(t, key, len))
+            return fy_node_pair_value(p);
+    }
+    return NULL;
 }
 
 void sp_yaml_where(struct fy_node *n, int *line, int *col)
@@ -140,11 +333,31 @@ sp_status sp_yaml_text(sp_context *ctx, const char *path, struct fy_node *n,
     return SP_OK;
 }
 
+sp_status sp_yaml_plain(sp_context *ctx, const char *path, struct fy_node *n,
+                        const char *what, const char *type)
+{
+    if (!n || !fy_node_is_scalar(n))
+        return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n, "'%s' must be %s", what, type);
+    enum fy_node_style st = fy_node_get_style(n);
+    if (st == FYNS_PLAIN)
+        return SP_OK;
+    size_t len = 0;
+    const char *t = fy_node_get_scalar(n, &len);
+    return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n,
+                        "'%s' must be %s, not the %s \"%.*s%s\" (write it without quotes)",
+                        what, type,
+                        st == FYNS_SINGLE_QUOTED || st == FYNS_DOUBLE_QUOTED ? "quoted string"
+                                                                             : "text block",
+                        (int)(len < 40 ? len : 40), t ? t : "", len > 40 ? "..." : "");
+}
+
 sp_status sp_yaml_double(sp_context *ctx, const char *path, struct fy_node *n,
                          const char *what, double *out)
 {
     char buf[128];
-    sp_status s = sp_yaml_text(ctx, path, n, what, buf, sizeof buf);
+    sp_status s = sp_yaml_plain(ctx, path, n, what, "a number");
+    if (!s)
+        s = sp_yaml_text(ctx, path, n, what, buf, sizeof buf);
     if (s)
         return s;
     if (!sp_parse_double(buf, out))
@@ -157,7 +370,9 @@ sp_status sp_yaml_int(sp_context *ctx, const char *path, struct fy_node *n,
                       const char *what, long lo, long hi, long *out)
 {
     char buf[128];
-    sp_status s = sp_yaml_text(ctx, path, n, what, buf, sizeof buf);
+    sp_status s = sp_yaml_plain(ctx, path, n, what, "an integer");
+    if (!s)
+        s = sp_yaml_text(ctx, path, n, what, buf, sizeof buf);
     if (s)
         return s;
     if (!sp_parse_long(buf, out))

@@ -9,10 +9,18 @@
 #include "scanplane.h"
 #include <libfyaml.h>
 
-/* Parse `path`; on a syntax error the message is "path:line:col: reason".
- * *doc is owned by the caller: fy_document_destroy(). */
+/* Parse `path` (docs/robustness.md): bytes bounded by yaml_file_mb and held
+ * to YAML's characters, a probe parse in the guarded worker, then the parse
+ * here.  Errors: "path:line:col: reason"; an empty file, aliases, tags and
+ * non-scalar keys are errors too.  *doc is owned by the caller:
+ * fy_document_destroy().  The only way to parse a file with libfyaml. */
 sp_status sp_yaml_load(sp_context *ctx, const char *path,
                        struct fy_document **doc);
+
+/* The value under scalar key `key` of a mapping (NULL if absent or map is
+ * not a mapping).  Use it instead of fy_node_mapping_lookup_by_string,
+ * which parses the key text as YAML. */
+struct fy_node *sp_yaml_lookup(struct fy_node *map, const char *key);
 
 /* 1-based line and column where node n starts (0, 0 if unknown). */
 void sp_yaml_where(struct fy_node *n, int *line, int *col);
@@ -29,10 +37,15 @@ sp_status sp_yaml_fail(sp_context *ctx, sp_status s, const char *path,
  * `what` when n is not a scalar or does not fit. */
 sp_status sp_yaml_text(sp_context *ctx, const char *path, struct fy_node *n,
                        const char *what, char *buf, size_t size);
-/* A finite number. */
+/* A plain (unquoted) scalar: numbers and booleans must be written without
+ * quotes, so `samples: "1024"` is a type error ("'samples' must be an
+ * integer, not the quoted string ...").  `type` names what is expected. */
+sp_status sp_yaml_plain(sp_context *ctx, const char *path, struct fy_node *n,
+                        const char *what, const char *type);
+/* A finite number (plain). */
 sp_status sp_yaml_double(sp_context *ctx, const char *path, struct fy_node *n,
                          const char *what, double *out);
-/* An integer in [lo, hi]. */
+/* An integer in [lo, hi] (plain). */
 sp_status sp_yaml_int(sp_context *ctx, const char *path, struct fy_node *n,
                       const char *what, long lo, long hi, long *out);
 /* A sequence of exactly `count` finite numbers. */

@@ -342,7 +342,7 @@ static void keep_old_entries(FILE *f, const sp_display *d, const char *side,
         return;
     struct fy_node *root = fy_document_root(doc);
     struct fy_node *files = root && fy_node_is_mapping(root)
-                                ? fy_node_mapping_lookup_by_string(root, "files", -1)
+                                ? sp_yaml_lookup(root, "files")
                                 : NULL;
     void *it = NULL;
     struct fy_node_pair *p;
@@ -353,11 +353,11 @@ static void keep_old_entries(FILE *f, const sp_display *d, const char *side,
         sp_yaml_key(p, name, sizeof name);
         if (!name[0] || strchr(name, '/') || written_now(side, name, paths, n) || !v ||
             !fy_node_is_mapping(v) ||
-            sp_yaml_text(&scratch, side, fy_node_mapping_lookup_by_string(v, "encoding", -1),
+            sp_yaml_text(&scratch, side, sp_yaml_lookup(v, "encoding"),
                          "encoding", enc, sizeof enc) ||
-            sp_yaml_double(&scratch, side, fy_node_mapping_lookup_by_string(v, "lo", -1), "lo",
+            sp_yaml_double(&scratch, side, sp_yaml_lookup(v, "lo"), "lo",
                            &lo) ||
-            sp_yaml_double(&scratch, side, fy_node_mapping_lookup_by_string(v, "hi", -1), "hi",
+            sp_yaml_double(&scratch, side, sp_yaml_lookup(v, "hi"), "hi",
                            &hi))
             continue;
         snprintf(dir, sizeof dir, "%.*s", (int)(base_name(side) - side), side);
@@ -511,14 +511,14 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
         return s;
     struct fy_node *root = fy_document_root(doc);
     struct fy_node *fmt = root && fy_node_is_mapping(root)
-                              ? fy_node_mapping_lookup_by_string(root, "format", -1)
+                              ? sp_yaml_lookup(root, "format")
                               : NULL;
     const char *fs = fmt && fy_node_is_scalar(fmt) ? fy_node_get_scalar0(fmt) : NULL;
     struct fy_node *files = root && fy_node_is_mapping(root)
-                                ? fy_node_mapping_lookup_by_string(root, "files", -1)
+                                ? sp_yaml_lookup(root, "files")
                                 : NULL;
     struct fy_node *entry = files && fy_node_is_mapping(files)
-                                ? fy_node_mapping_lookup_by_string(files, base_name(path), -1)
+                                ? sp_yaml_lookup(files, base_name(path))
                                 : NULL;
     if (!fs || strcmp(fs, "scanplane-fringe"))
         s = sp_fail(ctx, SP_ERR_PARSE, "%s: not a scanplane fringe sidecar (no \"format\": "
@@ -541,14 +541,14 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
         fi->have_display = 1;
         return SP_OK;
     }
-    struct fy_node *enc = s ? NULL : fy_node_mapping_lookup_by_string(entry, "encoding", -1);
+    struct fy_node *enc = s ? NULL : sp_yaml_lookup(entry, "encoding");
     if (!s)
         s = sp_yaml_text(ctx, side, enc, "encoding", fi->encoding, sizeof fi->encoding);
     if (!s)
-        s = sp_yaml_double(ctx, side, fy_node_mapping_lookup_by_string(entry, "lo", -1), "lo",
+        s = sp_yaml_double(ctx, side, sp_yaml_lookup(entry, "lo"), "lo",
                            &fi->lo);
     if (!s)
-        s = sp_yaml_double(ctx, side, fy_node_mapping_lookup_by_string(entry, "hi", -1), "hi",
+        s = sp_yaml_double(ctx, side, sp_yaml_lookup(entry, "hi"), "hi",
                            &fi->hi);
     fy_document_destroy(doc);
     if (!s)

@@ -54,7 +54,7 @@ static sp_status check_keys(const pctx *pc, struct fy_node *map, const char *wha
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
 {
-    return map ? fy_node_mapping_lookup_by_string(map, key, -1) : NULL;
+    return map ? sp_yaml_lookup(map, key) : NULL;
 }
 
 /* Optional number: keeps *out when the key is absent. */
@@ -85,7 +85,9 @@ static sp_status opt_bool(const pctx *pc, struct fy_node *map, const char *key,
     char buf[16];
     if (!n)
         return SP_OK;
-    sp_status s = sp_yaml_text(pc->ctx, pc->path, n, key, buf, sizeof buf);
+    sp_status s = sp_yaml_plain(pc->ctx, pc->path, n, key, "true or false");
+    if (!s)
+        s = sp_yaml_text(pc->ctx, pc->path, n, key, buf, sizeof buf);
     if (s)
         return s;
     if (!strcmp(buf, "true") || !strcmp(buf, "yes") || !strcmp(buf, "on"))
