@@ -53,7 +53,9 @@ typedef enum sp_representation {
     SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)     */
     SP_REPR_DENSE,         /* later: dense points along face segments */
     SP_REPR_ANISOTROPIC,   /* later                                   */
-    SP_REPR_MICROFACET     /* later                                   */
+    SP_REPR_MICROFACET,    /* later                                   */
+    SP_REPR_POINTS         /* each vertex of the model a point source
+                              (point clouds; docs/scene.md)            */
 } sp_representation;
 
 typedef enum sp_light_kind {
@@ -92,6 +94,16 @@ typedef struct sp_object {
                                placement, frame times each               */
     sp_material material;
     sp_representation representation;
+    /* What the scene file said about the model (docs/scene.md, "Models
+     * that fit"); `up:` and `fit:` are already applied to `model`.        */
+    char source[256];       /* the model as written: a file path as given,
+                               or "shape NAME"                            */
+    char up[4];             /* the model's up axis as given ("y" default) */
+    double fit_scale;       /* the uniform scale `fit:` applied (1: none) */
+    double *point_amp;      /* SP_REPR_POINTS: amplitude factor per vertex
+                               of `model`, in [0, 1], from the file's
+                               intensity or colour channel; NULL: 1 for
+                               every point.  Owned (sp_scene_free).       */
 } sp_object;
 
 /* Options of the preview render (scene key `view:`; see preview.h). */
@@ -162,6 +174,28 @@ double sp_xform_det3(const sp_xform *t);
 /* All builders initialise *out (free with sp_mesh_free) and compute   */
 /* normals.  Shapes are centred on the origin, axis of symmetry y.     */
 /* ------------------------------------------------------------------ */
+
+/* Axis-aligned bounding box of the vertices (lo = +inf, hi = -inf when
+ * there are none). */
+void sp_mesh_bounds(const sp_mesh *m, sp_vec3 *lo, sp_vec3 *hi);
+
+/*
+ * Model conventions (src/scene/fit.c).  sp_mesh_up: rotate a model whose
+ * up axis is `up` ("y", "-y", "z", "-z", "x", "-x") so that it points
+ * along +y, keeping a z-up model's front (-y) toward the viewer (+z):
+ *   z: (x, y, z) -> (x, z, -y)    -z: (x, y, z) -> (x, -z, y)
+ *   x: (x, y, z) -> (-y, x, z)    -x: (x, y, z) -> (y, -x, z)
+ *  -y: (x, y, z) -> (-x, -y, z)    y: unchanged
+ * Returns SP_ERR_INVALID for another string.
+ * sp_mesh_fit: scale uniformly about the bounding-box centre so that the
+ * largest extent becomes size_mm (size_mm <= 0: no scaling), then move
+ * that centre to `center`; *scale (may be NULL) receives the factor.
+ * SP_ERR_INVALID when scaling a model whose largest extent is 0.  Both
+ * recompute the normals.
+ */
+sp_status sp_mesh_up(sp_context *ctx, sp_mesh *m, const char *up);
+sp_status sp_mesh_fit(sp_context *ctx, sp_mesh *m, double size_mm, sp_vec3 center,
+                      double *scale);
 
 /* Polygon and vertex normals from the geometry (Newell; area-weighted). */
 void sp_mesh_compute_normals(sp_mesh *m);

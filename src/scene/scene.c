@@ -22,6 +22,7 @@ void sp_scene_free(sp_scene *sc)
         sp_mesh_free(&sc->objects[i].model);
         free(sc->objects[i].steps);
         free(sc->objects[i].anim);
+        free(sc->objects[i].point_amp);
     }
     free(sc->objects);
     free(sc->lights);
@@ -105,6 +106,9 @@ sp_status sp_scene_default(sp_context *ctx, sp_scene *sc)
         sp_material_default(&o->material);
         memcpy(o->material.color, grey[i], sizeof grey[i]);
         o->representation = SP_REPR_WIREFRAME;
+        snprintf(o->source, sizeof o->source, "shape cube");
+        snprintf(o->up, sizeof o->up, "y");
+        o->fit_scale = 1.0;
         o->steps = calloc(3, sizeof *o->steps);
         o->anim = calloc(1, sizeof *o->anim);
         if (!o->steps || !o->anim) {

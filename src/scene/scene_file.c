@@ -6,6 +6,7 @@
  */
 #include "core/suggest.h"
 #include "core/yaml.h"
+#include "scene/scene_file_internal.h"
 #include "scene/scene_internal.h"
 
 #include <math.h>
@@ -550,7 +551,8 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
     static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate", NULL};
+                                       "representation", "animate",
+                                       SP_OBJECT_MODEL_KEYS, NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
     sp_material_default(&o->material);
@@ -563,7 +565,8 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
         return s;
     if (!(v = lookup(n, "model")))
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n, "an object needs 'model:'");
-    if ((s = parse_model(pc, v, &o->model)))
+    if ((s = parse_model(pc, v, &o->model)) ||
+        (s = sp_scene_object_conventions(pc->ctx, pc->path, n, o))) /* up:, fit: */
         return s;
     if ((v = lookup(n, "transform")) &&
         (s = parse_steps(pc, v, "transform", &o->steps, &o->nsteps)))

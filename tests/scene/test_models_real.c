@@ -107,6 +107,67 @@ TEST(stl_shades_smoothly)
     sp_mesh_free(&m);
 }
 
+/* Load `name` with `up: UP` and return the extents and the area-weighted
+ * height of its faces, as a fraction of the y extent (0 bottom, 1 top). */
+static int load_up(const char *name, const char *up, sp_vec3 *ext, double *rel_height)
+{
+    char text[512];
+    snprintf(text, sizeof text, "objects:\n  - model: %s/%s\n    up: '%s'\n", GLMARK, name, up);
+    sp_test_write("real_up.yaml", text);
+    sp_scene sc;
+    if (sp_scene_load(&ctx, "real_up.yaml", &sc) != SP_OK) {
+        fprintf(stderr, "%s\n", ctx.error);
+        return 0;
+    }
+    const sp_mesh *m = &sc.objects[0].model;
+    sp_vec3 lo, hi;
+    sp_mesh_bounds(m, &lo, &hi);
+    *ext = (sp_vec3){hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+    double sum = 0, area = 0;
+    for (int p = 0; p < m->npolys; p++) {
+        double a = sp_mesh_polygon_area(m, p), y = 0;
+        for (int k = 0; k < m->poly_count[p]; k++)
+            y += m->vert[m->index[m->poly_start[p] + k]].y;
+        sum += a * y / m->poly_count[p];
+        area += a;
+    }
+    *rel_height = (sum / area - lo.y) / (hi.y - lo.y);
+    sp_scene_free(&sc);
+    return 1;
+}
+
+/* glmark2's horse and cat were modelled y-up; Assimp's 3DS reader turns
+ * 3DS files from the format's z-up convention to y-up, which lays them on
+ * their backs (their height along -z, the thinnest extent along y).
+ * `up: -z` stands them up: the height is vertical and the cat, lying on
+ * its belly, has most of its surface in its lower half (a regression
+ * check on real data, seen in the preview; docs/scene.md). */
+TEST(horse_and_cat_stand_up)
+{
+    if (!have_glmark) {
+        printf("  skip: %s missing (glmark2-data)\n", GLMARK);
+        return;
+    }
+    const char *names[] = {"horse.3ds", "cat.3ds"};
+    for (int i = 0; i < 2; i++) {
+        sp_vec3 e0, e1, e2;
+        double h0, h1, h2;
+        if (!load_up(names[i], "y", &e0, &h0) || !load_up(names[i], "-z", &e1, &h1) ||
+            !load_up(names[i], "z", &e2, &h2)) {
+            CHECK_MSG(0, "%s did not load", names[i]);
+            continue;
+        }
+        CHECK_MSG(e0.y < e0.x && e0.y < e0.z, "%s: y extent %g is not the thinnest (lying)",
+                  names[i], e0.y);
+        CHECK_NEAR(e1.y, e0.z, 1e-9); /* the height is now vertical */
+        CHECK_NEAR(e1.z, e0.y, 1e-9);
+        CHECK_NEAR(e1.x, e0.x, 1e-9);
+        CHECK_NEAR(h1 + h2, 1.0, 1e-9); /* z and -z: upside down of each other */
+        if (i == 1)
+            CHECK_MSG(h1 < 0.45, "cat upright: surface height %.3f of its y extent", h1);
+    }
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -120,5 +181,6 @@ int main(void)
     RUN(cube_3ds_is_six_quads);
     RUN(one_model_in_four_formats);
     RUN(stl_shades_smoothly);
+    RUN(horse_and_cat_stand_up);
     return sp_test_summary();
 }

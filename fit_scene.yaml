@@ -1,0 +1,3 @@
+objects:
+  - model: {shape: cube}
+    up_axis: z
