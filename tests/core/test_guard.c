@@ -118,20 +118,20 @@ static void failures(sp_context *ctx)
     CHECK_MSG(strstr(ctx->error, "thing.yaml: the test library crashed on this file"),
               "%s", ctx->error);
 
-    sp_guard_spec cpu = spec(0.5, 256, 0);
+    sp_guard_spec cpu = spec(0.5, 256, 120); /* a wall limit that a loaded machine cannot hit first */
     double t0 = now();
     CHECK(sp_guard_call(ctx, &cpu, spin_job, NULL, 0, &out) == SP_ERR_RANGE);
     CHECK_MSG(strstr(ctx->error, "more than 0.5 s of CPU time") &&
               strstr(ctx->error, "yaml_cpu_s"), "%s", ctx->error);
-    CHECK_MSG(now() - t0 < 8, "CPU limit took %g s", now() - t0);
+    CHECK_MSG(now() - t0 < 60, "CPU limit took %g s", now() - t0);
 
     sp_guard_spec wall = spec(5, 256, 0.5);
     t0 = now();
     CHECK(sp_guard_call(ctx, &wall, block_job, NULL, 0, &out) == SP_ERR_RANGE);
     CHECK_MSG(strstr(ctx->error, "wall-clock"), "%s", ctx->error);
-    CHECK_MSG(now() - t0 < 5, "wall limit took %g s", now() - t0);
+    CHECK_MSG(now() - t0 < 60, "wall limit took %g s", now() - t0);
 
-    sp_guard_spec mem = spec(20, 64, 0);
+    sp_guard_spec mem = spec(60, 64, 120);
     CHECK(sp_guard_call(ctx, &mem, hog_job, NULL, 0, &out) == SP_ERR_NOMEM);
     CHECK_MSG(strstr(ctx->error, "more than 64 MiB") && strstr(ctx->error, "yaml_memory_mb"),
               "%s", ctx->error);

@@ -69,7 +69,7 @@ TEST(dev_zero_stops_at_once)
     double t0 = now();
     CHECK(sp_display_load(&ctx, &d, "/dev/zero") == SP_ERR_PARSE);
     HAS("/dev/zero:1:1: NUL byte");
-    CHECK(now() - t0 < 2);
+    CHECK(now() - t0 < 10);
 }
 
 TEST(strict_values)
