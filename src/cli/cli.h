@@ -53,6 +53,10 @@ extern const char SP_CLI_COMMON_HELP[];
 extern const char SP_CLI_COMMON_HELP_NO_BACKEND[];
 extern const char SP_CLI_COMMON_HELP_DISPLAY[];
 
+/* A label shown before the stage on the progress line ("frame 2 of 12");
+ * NULL or "" for none. */
+void sp_cli_progress_label(const char *label);
+
 /* Print "scanplane: <ctx->error>" to stderr and return 1. */
 int sp_cli_error(const sp_context *ctx);
 
@@ -65,6 +69,30 @@ int sp_cli_usage(const char *verb, const char *fmt, ...)
 
 /* 1 when s is -h or --help. */
 int sp_cli_is_help(const char *s);
+
+/* ---- Frames (frames.c): one selection and one naming scheme ---------- */
+
+/* Help lines for --frames / --frame (each verb adds its default). */
+#define SP_CLI_FRAMES_HELP                                                        \
+    "  --frames SPEC      frames: all, N, or A-B (0-based, inclusive)\n"          \
+    "  --frame N          one frame (the same as --frames N)\n"
+
+/* Consume --frames SPEC or --frame N at argv[*i] into *spec (checked, not
+ * yet against a scene): 1 consumed, 0 not one, -1 usage error (printed;
+ * --all-frames is answered with '--frames all'). */
+int sp_cli_frames_arg(const char **spec, int argc, char **argv, int *i);
+
+/* The frames [*f0, *f1] that spec selects in a scene of nframes frames;
+ * *numbered = 1 when the spec is a range ("all", "A-B"), whose files carry
+ * the frame number even when it selects one frame.  0 on success, else the
+ * usage error is printed (naming `scene`, NULL: the default scene) and 2
+ * returned. */
+int sp_cli_frames_resolve(const char *verb, const char *spec, const char *scene,
+                          int nframes, int *f0, int *f1, int *numbered);
+
+/* The file of frame (or sweep view) `index`: "dir/x.png", 7 ->
+ * "dir/x_0007.png"; "dir/x", 7 -> "dir/x_0007". */
+void sp_cli_frame_path(char *buf, size_t n, const char *base, int index);
 
 /* Create a directory and its parents (mkdir -p); 0 on success. */
 int sp_cli_mkdirs(const char *path);

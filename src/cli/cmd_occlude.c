@@ -20,9 +20,9 @@ static const char HELP[] =
     "built-in tumbling cubes are used.\n"
     "\n"
     "  -o, --output FILE  point file to write (required)\n"
-    "  --frame N          animation frame (default 0)\n"
-    "  --all-frames       every frame, to FILE_0000.hiro, FILE_0001.hiro, ...\n"
-    "                     (FILE without its extension)\n"
+    SP_CLI_FRAMES_HELP
+    "                     (default 0); with all or A-B each frame N goes to\n"
+    "                     FILE_NNNN.hiro (FILE without its extension)\n"
     OCC_CLI_OPTS_HELP
     "  --strict           write the seed's point-file format only\n"
     "%s";
@@ -33,8 +33,8 @@ int sp_cmd_occlude(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    const char *scene = NULL, *out = NULL;
-    int frame = 0, all = 0, strict = 0;
+    const char *scene = NULL, *out = NULL, *frames = "0";
+    int strict = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int r = sp_cli_common_arg(&c, argc, argv, &i);
@@ -43,6 +43,8 @@ int sp_cmd_occlude(int argc, char **argv)
         if (r)
             continue;
         r = sp_occ_cli_opts_arg(&o, argc, argv, &i);
+        if (!r)
+            r = sp_cli_frames_arg(&frames, argc, argv, &i);
         if (r < 0)
             return 2;
         if (r)
@@ -54,11 +56,6 @@ int sp_cmd_occlude(int argc, char **argv)
             if (++i >= argc)
                 return sp_cli_usage(argv[0], "%s needs a file name", a);
             out = argv[i];
-        } else if (!strcmp(a, "--frame")) {
-            if (++i >= argc || sp_occ_cli_int(argv[i], 0, 1 << 30, &frame))
-                return sp_cli_usage(argv[0], "--frame expects a frame number >= 0");
-        } else if (!strcmp(a, "--all-frames")) {
-            all = 1;
         } else if (!strcmp(a, "--strict")) {
             strict = 1;
         } else if (a[0] == '-' && a[1]) {
@@ -80,18 +77,15 @@ int sp_cmd_occlude(int argc, char **argv)
         sp_scene_free(&sc);
         return 1;
     }
-    if (!all && frame >= sc.frames) {
-        sp_fail(ctx, SP_ERR_INVALID, "%s: --frame %d, but the scene has %d frame%s (0..%d)",
-                scene ? scene : "default scene", frame, sc.frames, sc.frames == 1 ? "" : "s",
-                sc.frames - 1);
+    int f0, f1, numbered, rc = 0;
+    if (sp_cli_frames_resolve(argv[0], frames, scene, sc.frames, &f0, &f1, &numbered)) {
         sp_scene_free(&sc);
-        return sp_cli_error(ctx);
+        return 2;
     }
-    int f0 = all ? 0 : frame, f1 = all ? sc.frames - 1 : frame, rc = 0;
     for (int f = f0; f <= f1 && !rc; f++) {
         char path[4096];
-        if (all)
-            sp_occ_cli_frame_path(path, sizeof path, out, f);
+        if (numbered)
+            sp_cli_frame_path(path, sizeof path, out, f);
         else
             snprintf(path, sizeof path, "%s", out);
         sp_pointset ps;
@@ -198,14 +192,6 @@ sp_status sp_occ_cli_load_scene(sp_context *ctx, const char *path, sp_scene *sc)
     return path ? sp_scene_load(ctx, path, sc) : sp_scene_default(ctx, sc);
 }
 
-void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame)
-{
-    const char *slash = strrchr(base, '/');
-    const char *dot = strrchr(base, '.');
-    if (!dot || (slash && dot < slash) || dot == (slash ? slash + 1 : base))
-        dot = base + strlen(base);
-    snprintf(buf, n, "%.*s_%04d%s", (int)(dot - base), base, frame, dot);
-}
 
 void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
 {

@@ -19,8 +19,9 @@ static const char HELP[] =
     "Options given here override the scene's view: mapping.\n"
     "\n"
     "  -o, --output FILE  output PNG (default preview.png)\n"
-    "  --frame N          animation frame, 0-based (default 0); 'all' writes\n"
-    "                     every frame as OUT-000.png, OUT-001.png, ...\n"
+    SP_CLI_FRAMES_HELP
+    "                     (default 0); with all or A-B each frame N goes to\n"
+    "                     OUT_NNNN.png (OUT without its extension)\n"
     "  --width W          image width in pixels (scene view or 800)\n"
     "  --height H         image height in pixels (scene view or 600)\n"
     "  --shading S        flat (polygon normals) or smooth (vertex normals)\n"
@@ -53,7 +54,7 @@ static int parse_pos(const char *s, double *out)
 
 typedef struct {
     const char *scene, *output;
-    int frame; /* -1: all frames */
+    const char *frames; /* --frames / --frame */
     /* overrides of the scene's view; -1 / 0 when not given */
     int width, height, smooth, wireframe, volume;
     double depth, zoom;
@@ -73,8 +74,7 @@ static int parse_opt(preview_args *a, int argc, char **argv, int *i)
         a->volume = 0;
         return 1;
     }
-    int takes = !strcmp(o, "-o") || !strcmp(o, "--output") || !strcmp(o, "--frame") ||
-                !strcmp(o, "--width") || !strcmp(o, "--height") || !strcmp(o, "--shading") ||
+    int takes = !strcmp(o, "-o") || !strcmp(o, "--output") || !strcmp(o, "--width") || !strcmp(o, "--height") || !strcmp(o, "--shading") ||
                 !strcmp(o, "--volume-depth") || !strcmp(o, "--zoom");
     if (!takes)
         return 0;
@@ -86,10 +86,6 @@ static int parse_opt(preview_args *a, int argc, char **argv, int *i)
     int ok = 1;
     if (!strcmp(o, "-o") || !strcmp(o, "--output"))
         a->output = val;
-    else if (!strcmp(o, "--frame") && !strcmp(val, "all"))
-        a->frame = -1;
-    else if (!strcmp(o, "--frame"))
-        ok = parse_int(val, 0, 1000000, &a->frame);
     else if (!strcmp(o, "--width"))
         ok = parse_int(val, 1, 16384, &a->width);
     else if (!strcmp(o, "--height"))
@@ -126,30 +122,22 @@ static void apply_overrides(const preview_args *a, sp_scene_view *v)
         v->zoom = a->zoom;
 }
 
-/* OUT.png -> OUT-007.png for frame 7 (frame < 0: OUT unchanged). */
-static void frame_path(const char *out, int frame, char *buf, size_t size)
-{
-    const char *dot = strrchr(out, '.'), *slash = strrchr(out, '/');
-    if (frame < 0) {
-        snprintf(buf, size, "%s", out);
-        return;
-    }
-    if (!dot || (slash && dot < slash))
-        dot = out + strlen(out);
-    snprintf(buf, size, "%.*s-%03d%s", (int)(dot - out), out, frame, dot);
-}
-
 int sp_cmd_preview(int argc, char **argv)
 {
     sp_cli_common c;
     sp_cli_common_init(&c);
-    preview_args a = {NULL, "preview.png", 0, -1, -1, -1, -1, -1, -1, -1};
+    preview_args a = {NULL, "preview.png", "0", -1, -1, -1, -1, -1, -1, -1};
     for (int i = 1; i < argc; i++) {
         if (sp_cli_is_help(argv[i])) {
             printf(HELP, SP_CLI_COMMON_HELP_DISPLAY);
             return 0;
         }
         int r = sp_cli_common_arg(&c, argc, argv, &i);
+        if (r < 0)
+            return 2;
+        if (r)
+            continue;
+        r = sp_cli_frames_arg(&a.frames, argc, argv, &i);
         if (r < 0)
             return 2;
         if (r)
@@ -179,18 +167,19 @@ int sp_cmd_preview(int argc, char **argv)
         return 1;
     }
     sc.display = c.display;
-    if (a.frame >= sc.frames) {
-        fprintf(stderr, "scanplane preview: --frame %d: the scene has %d frame%s (0..%d)\n",
-                a.frame, sc.frames, sc.frames == 1 ? "" : "s", sc.frames - 1);
+    int f0, f1, numbered;
+    if (sp_cli_frames_resolve(argv[0], a.frames, a.scene, sc.frames, &f0, &f1, &numbered)) {
         sp_scene_free(&sc);
         return 2;
     }
     sp_scene_view v = sc.view;
     apply_overrides(&a, &v);
-    int f0 = a.frame < 0 ? 0 : a.frame, f1 = a.frame < 0 ? sc.frames : a.frame + 1;
-    for (int f = f0; f < f1 && !s; f++) {
+    for (int f = f0; f <= f1 && !s; f++) {
         char path[4096];
-        frame_path(a.output, a.frame < 0 ? f : -1, path, sizeof path);
+        if (numbered)
+            sp_cli_frame_path(path, sizeof path, a.output, f);
+        else
+            snprintf(path, sizeof path, "%s", a.output);
         s = sp_preview_write_png(ctx, &sc, &v, f, path);
         if (!s && !ctx->quiet)
             fprintf(stderr, "scanplane preview: wrote %s (%d x %d, frame %d)\n", path, v.width,

@@ -26,8 +26,8 @@ static const char HELP[] =
     "                                           view zone (numerical reconstruction)\n"
     "\n"
     "  -o, --output DIR   output directory (created if needed; required)\n"
-    "  --frames SPEC      'all' (default), N, or A-B (inclusive, 0-based);\n"
-    "                     --frame N and --all-frames (as in occlude) also work\n"
+    SP_CLI_FRAMES_HELP
+    "                     (default all)\n"
     "  --formats LIST     fringe formats, comma separated (default npy,png,raw)\n"
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
@@ -38,28 +38,8 @@ static const char HELP[] =
 typedef struct render_args {
     const char *scene, *outdir, *frames, *formats;
     int preview, view, view_count;
+    int nth, count; /* this frame is the nth of count rendered (1-based) */
 } render_args;
-
-static int parse_frames(const char *spec, int nframes, int *f0, int *f1)
-{
-    if (!spec || !strcmp(spec, "all")) {
-        *f0 = 0;
-        *f1 = nframes - 1;
-        return 0;
-    }
-    char buf[64];
-    snprintf(buf, sizeof buf, "%s", spec);
-    char *dash = strchr(buf, '-');
-    if (dash)
-        *dash = '\0';
-    if (sp_occ_cli_int(buf, 0, nframes - 1, f0))
-        return -1;
-    if (!dash) {
-        *f1 = *f0;
-        return 0;
-    }
-    return sp_occ_cli_int(dash + 1, *f0, nframes - 1, f1);
-}
 
 /* Mean depth of the visible points: where the view sweep focuses. */
 static double mean_depth(const sp_pointset *ps)
@@ -127,8 +107,9 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
                               const sp_occlude_opts *o, const render_args *ra, int f,
                               float *fr)
 {
-    char stem[4096], path[4200];
-    snprintf(stem, sizeof stem, "%s/frame_%04d", ra->outdir, f);
+    char stem[4096], path[4200], base[4096];
+    snprintf(base, sizeof base, "%s/frame", ra->outdir);
+    sp_cli_frame_path(stem, sizeof stem, base, f);
     sp_pointset ps;
     sp_occlude_stats st;
     memset(&st, 0, sizeof st);
@@ -142,15 +123,17 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     if (!s)
         s = write_fringes(ctx, d, fr, stem, ra->formats);
     if (!s && ra->preview) {
-        snprintf(path, sizeof path, "%s/preview_%04d.png", ra->outdir, f);
+        snprintf(base, sizeof base, "%s/preview.png", ra->outdir);
+        sp_cli_frame_path(path, sizeof path, base, f);
         s = sp_preview_write_png(ctx, sc, NULL, f, path);
     }
     if (!s && ra->view && sp_pointset_count(&ps) > 0) {
-        snprintf(path, sizeof path, "%s/view_%04d.gif", ra->outdir, f);
+        snprintf(base, sizeof base, "%s/view.gif", ra->outdir);
+        sp_cli_frame_path(path, sizeof path, base, f);
         s = write_view_sweep(ctx, d, fr, mean_depth(&ps), ra->view_count, path);
     }
     if (!s && !ctx->quiet) {
-        fprintf(stderr, "frame %d: ", f);
+        fprintf(stderr, "frame %d of %d (frame_%04d): ", ra->nth, ra->count, f);
         sp_occ_cli_print_stats(stderr, &st, d->scanplanes);
         fputc('\n', stderr);
     }
@@ -166,6 +149,8 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
         int r = sp_cli_common_arg(c, argc, argv, &i);
         if (!r)
             r = sp_occ_cli_opts_arg(o, argc, argv, &i);
+        if (!r)
+            r = sp_cli_frames_arg(&ra->frames, argc, argv, &i);
         if (r < 0)
             return 2;
         if (r)
@@ -173,17 +158,12 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
         if (sp_cli_is_help(a)) {
             printf(HELP, SP_CLI_COMMON_HELP);
             return -1;
-        } else if (!strcmp(a, "--all-frames")) { /* as in `occlude` */
-            ra->frames = "all";
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--output") || !strcmp(a, "--frames") ||
-                   !strcmp(a, "--frame") ||
-                   !strcmp(a, "--formats") || !strcmp(a, "--view-count")) {
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output") || !strcmp(a, "--formats") ||
+                   !strcmp(a, "--view-count")) {
             if (++i >= argc)
                 return sp_cli_usage(argv[0], "%s needs a value", a);
             if (a[1] == 'o' || !strcmp(a, "--output"))
                 ra->outdir = argv[i];
-            else if (!strcmp(a, "--frames") || !strcmp(a, "--frame"))
-                ra->frames = argv[i];
             else if (!strcmp(a, "--formats"))
                 ra->formats = argv[i];
             else if (sp_occ_cli_int(argv[i], 1, 99, &ra->view_count))
@@ -219,7 +199,7 @@ int sp_cmd_render(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, NULL, "npy,png,raw", 1, 1, 7};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -228,16 +208,15 @@ int sp_cmd_render(int argc, char **argv)
     if (sp_occ_cli_load_scene(ctx, ra.scene, &sc))
         return sp_cli_error(ctx);
     c.display = sc.display;
-    int f0, f1, rc = 0;
+    int f0, f1, numbered, rc = 0;
     if (sp_cli_common_finish(&c)) {
         sp_scene_free(&sc);
         return 1;
     }
     sc.display = c.display; /* the preview sees the same display */
-    if (parse_frames(ra.frames, sc.frames, &f0, &f1)) {
-        int nframes = sc.frames; /* sp_scene_free clears it */
+    if (sp_cli_frames_resolve(argv[0], ra.frames, ra.scene, sc.frames, &f0, &f1, &numbered)) {
         sp_scene_free(&sc);
-        return sp_cli_usage(argv[0], "--frames expects all, N or A-B within 0..%d", nframes - 1);
+        return 2;
     }
     if (sp_cli_mkdirs(ra.outdir)) {
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output directory", ra.outdir);
@@ -256,11 +235,17 @@ int sp_cmd_render(int argc, char **argv)
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }
+    ra.count = f1 - f0 + 1;
     for (int f = f0; f <= f1 && !rc; f++) {
+        char label[64];
+        ra.nth = f - f0 + 1;
+        snprintf(label, sizeof label, "frame %d of %d", ra.nth, ra.count);
+        sp_cli_progress_label(label);
         sp_progress(ctx, "render", (double)(f - f0) / (f1 - f0 + 1));
         if (render_frame(ctx, &sc, d, &o, &ra, f, fr))
             rc = sp_cli_error(ctx);
     }
+    sp_cli_progress_label(NULL);
     if (!rc) {
         sp_progress(ctx, "render", 1.0);
         if (!ctx->quiet)

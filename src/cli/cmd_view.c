@@ -41,9 +41,9 @@ static const char HELP[] =
     "                     cannot separate)\n"
     "  --sweep N          N eyes evenly across the view zone (pupil inside it)\n"
     "  --focus-sweep Z0:Z1:N  N focus depths from Z0 to Z1\n"
-    "                     sweeps write <stem>.gif (looping) and <stem>_NNN.png\n"
+    "                     sweeps write <stem>.gif (looping) and <stem>_NNNN.png\n"
     "                     frames (+ .json), stem from the first -o (default\n"
-    "                     view); each -o FILE.npy adds FILE_NNN.npy frames\n"
+    "                     view); each -o FILE.npy adds FILE_NNNN.npy frames\n"
     "  --delay CS         GIF frame time, 1/100 s (default 8)\n"
     "  --gamma G          PNG/GIF tone: (I / max)^(1/G) (default 1: linear)\n"
     "%s";
@@ -254,26 +254,25 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
         rc = sp_cli_error(ctx);
     else
         note_twin(c, v, ims, n);
-    char stem[4000], path[4096];
+    char stem[4000], path[4096], base[4100];
     output_stem(v, stem, sizeof stem);
     double scale = 0; /* one scale for all frames, so brightness compares */
     for (int i = 0; !rc && i < n; i++)
         for (size_t q = 0; q < (size_t)ims[i].rows * ims[i].cols; q++)
             scale = ims[i].data[q] > scale ? ims[i].data[q] : scale;
     for (int i = 0; !rc && i < n; i++) {
-        snprintf(path, sizeof path, "%s_%03d.png", stem, i);
+        snprintf(base, sizeof base, "%s.png", stem);
+        sp_cli_frame_path(path, sizeof path, base, i);
         if (sp_view_write(ctx, &c->display, &ims[i], path, scale, v->gamma, v->fringe))
             rc = sp_cli_error(ctx);
     }
-    /* An -o FILE.npy asks for the intensities too: <its stem>_NNN.npy. */
+    /* An -o FILE.npy asks for the intensities too: <its stem>_NNNN.npy. */
     for (int k = 0; !rc && k < v->nout; k++) {
         const char *dot = strrchr(v->out[k], '.');
         if (!dot || strcmp(dot, ".npy"))
             continue;
-        char nstem[4000];
-        snprintf(nstem, sizeof nstem, "%.*s", (int)(dot - v->out[k]), v->out[k]);
         for (int i = 0; !rc && i < n; i++) {
-            snprintf(path, sizeof path, "%s_%03d.npy", nstem, i);
+            sp_cli_frame_path(path, sizeof path, v->out[k], i);
             if (sp_view_write(ctx, &c->display, &ims[i], path, scale, v->gamma, v->fringe))
                 rc = sp_cli_error(ctx);
         }
@@ -282,7 +281,7 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     if (!rc && sp_view_write_gif(ctx, &c->display, ims, n, path, scale, v->gamma, v->delay))
         rc = sp_cli_error(ctx);
     if (!rc && !ctx->quiet)
-        fprintf(stderr, "wrote %s and %d frames %s_NNN.png\n", path, n, stem);
+        fprintf(stderr, "wrote %s and %d frames %s_NNNN.png\n", path, n, stem);
     for (int i = 0; i < n; i++)
         sp_view_image_free(&ims[i]);
     free(ims);

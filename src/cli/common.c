@@ -16,7 +16,7 @@
     "  --display FILE     display configuration (YAML/JSON with a display: mapping)\n" \
     "  --set KEY=VALUE    override one display key (repeatable), e.g.\n"              \
     "                     --set samples=8192 --set preset=mark2\n"
-#define HELP_THREADS "  --threads N        worker threads (default: all cores)\n"
+#define HELP_THREADS "  --threads N        worker threads, 0 = all cores (default 0)\n"
 #define HELP_BACKEND "  --backend B        fringe backend: fast (default) or reference\n"
 #define HELP_TAIL                                                                   \
     "  -q, --quiet        no progress line, no warnings\n"                             \
@@ -30,6 +30,7 @@ const char SP_CLI_COMMON_HELP_DISPLAY[] = HELP_DISPLAY HELP_TAIL;
  * and erased when its stage is done. */
 typedef struct {
     double last;
+    char label[64]; /* e.g. "frame 2 of 12", before the stage; "" for none */
 } progress_state;
 
 static double now_s(void)
@@ -47,13 +48,19 @@ static void progress_stderr(void *user, const char *stage, double f)
         return;
     p->last = t;
     if (f >= 1.0) /* done: clear the line, so the next stage or message starts clean */
-        fprintf(stderr, "\r%-20s\r", "");
+        fprintf(stderr, "\r%-79s\r", "");
     else
-        fprintf(stderr, "\r%-12s %5.1f%%", stage, 100.0 * (f < 0 ? 0 : f));
+        fprintf(stderr, "\r%s%s%-12s %5.1f%%", p->label, p->label[0] ? ": " : "", stage,
+                100.0 * (f < 0 ? 0 : f));
     fflush(stderr);
 }
 
 static progress_state g_progress_state; /* owned by the CLI process only */
+
+void sp_cli_progress_label(const char *label)
+{
+    snprintf(g_progress_state.label, sizeof g_progress_state.label, "%s", label ? label : "");
+}
 
 void sp_cli_common_init(sp_cli_common *c)
 {
@@ -118,8 +125,8 @@ int sp_cli_common_arg(sp_cli_common *c, int argc, char **argv, int *i)
     } else if (!strcmp(a, "--threads")) {
         char *end;
         long n = strtol(v, &end, 10);
-        if (*end || n < 1 || n > 1024) {
-            sp_cli_usage(argv[0], "--threads expects 1..1024, got '%s'", v);
+        if (end == v || *end || n < 0 || n > 1024) {
+            sp_cli_usage(argv[0], "--threads expects 0 (all cores) to 1024, got '%s'", v);
             return -1;
         }
         c->ctx.threads = (int)n;

@@ -34,9 +34,6 @@ int sp_occ_cli_int(const char *s, int lo, int hi, int *out);
 /* Load SCENE, or the built-in tumbling cubes when path is NULL. */
 sp_status sp_occ_cli_load_scene(sp_context *ctx, const char *path, sp_scene *sc);
 
-/* "dir/points.hiro", 7 -> "dir/points_0007.hiro". */
-void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame);
-
 /* One line of counts (no newline). */
 void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines);
 

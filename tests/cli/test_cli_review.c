@@ -51,7 +51,7 @@ TEST(render_frame_range_message)
      * 0..-1, the scene having been freed before the message was made) */
     CHECK(run("render -o cli_rv_r0 --frames 12 " SMALL) == 2 &&
           output_has("within 0..11"));
-    CHECK(run("render -o cli_rv_r0 --frame 5-3 " SMALL) == 2 && output_has("within 0..11"));
+    CHECK(run("render -o cli_rv_r0 --frames 5-3 " SMALL) == 2 && output_has("within 0..11"));
     CHECK(!exists("cli_rv_r0"));
 }
 
@@ -72,7 +72,7 @@ TEST(render_formats_checked_first)
 
 TEST(occlude_frame_range_message)
 {
-    CHECK(run("occlude -o cli_rv_o.hiro --frame 12 " SMALL) == 1 &&
+    CHECK(run("occlude -o cli_rv_o.hiro --frame 12 " SMALL) == 2 &&
           output_has("has 12 frames (0..11)"));
     CHECK(!exists("cli_rv_o.hiro"));
 }
@@ -116,8 +116,8 @@ TEST(preview_output_must_be_png)
     CHECK(run("preview -o cli_rv_p.jpg --width 32 --height 24") == 2 &&
           output_has("must end in .png"));
     CHECK(!exists("cli_rv_p.jpg"));
-    CHECK(run("preview -o cli_rv_p --frame all --width 32 --height 24") == 2);
-    CHECK(!exists("cli_rv_p-000"));
+    CHECK(run("preview -o cli_rv_p --frames all --width 32 --height 24") == 2);
+    CHECK(!exists("cli_rv_p_0000"));
     CHECK(run("preview -o cli_rv_p.png --width 32 --height 24 -q") == 0 &&
           exists("cli_rv_p.png"));
 }

@@ -63,7 +63,7 @@ TEST(occlude_matches_library)
 TEST(all_frames_naming)
 {
     char cmd[4096], p[2048];
-    snprintf(cmd, sizeof cmd, "-o %s/anim.hiro --set scanplanes=8 --all-frames -q", dir);
+    snprintf(cmd, sizeof cmd, "-o %s/anim.hiro --set scanplanes=8 --frames all -q", dir);
     CHECK(run("%s occlude %s", cmd) == 0);
     snprintf(p, sizeof p, "%s/anim_0000.hiro", dir);
     CHECK(exists(p));
@@ -80,7 +80,7 @@ TEST(errors)
     CHECK(run("%s occlude %s", cmd) == 1);
     CHECK(!exists(p));
     snprintf(cmd, sizeof cmd, "-o %s --frame 99 2>/dev/null", p);
-    CHECK(run("%s occlude %s", cmd) == 1);
+    CHECK(run("%s occlude %s", cmd) == 2); /* a usage error, as in render and preview */
     CHECK(!exists(p));
     CHECK(run("%s occlude %s", "--bogus 2>/dev/null") == 2);
     /* the other spellings of --backface-cull are options, not errors */
@@ -118,7 +118,7 @@ TEST(render_one_frame)
     }
     snprintf(p, sizeof p, "%s/r/frame_0001.npy", dir);
     CHECK(!exists(p));
-    /* occlude's --frame N spelling selects one frame of render too */
+    /* --frame N selects one frame, as in occlude and preview */
     snprintf(cmd, sizeof cmd,
              "-o %s/r1 --frame 1 --set samples=4096 --set scanplanes=8 --no-view "
              "--no-preview -q", dir);

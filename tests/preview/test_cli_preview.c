@@ -45,9 +45,9 @@ TEST(preview_writes_png)
                                 "--height 64 --shading flat --wireframe -q", src);
     CHECK(run(args) == 0);
     CHECK(is_png("cli_torus.png"));
-    CHECK(run("preview --frame all -o cli_anim.png --width 32 --height 24 -q") == 0);
-    CHECK(is_png("cli_anim-000.png") && is_png("cli_anim-011.png"));
-    CHECK(!is_png("cli_anim-012.png"));
+    CHECK(run("preview --frames all -o cli_anim.png --width 32 --height 24 -q") == 0);
+    CHECK(is_png("cli_anim_0000.png") && is_png("cli_anim_0011.png"));
+    CHECK(!is_png("cli_anim_0012.png"));
     CHECK(run("preview --help") == 0);
 }
 

@@ -138,21 +138,21 @@ TEST(cli_eye_z_and_plain_display)
     snprintf(cmd, sizeof cmd, "'%s' view '%s/fr.npy' -q --sweep 2 -o '%s/sw.npy'", cli, dir,
              dir);
     CHECK(system(cmd) == 0);
-    const char *want[4] = {"sw.gif", "sw_001.png", "sw_000.npy", "sw_001.npy"};
+    const char *want[4] = {"sw.gif", "sw_0001.png", "sw_0000.npy", "sw_0001.npy"};
     for (int k = 0; k < 4; k++) {
         snprintf(path, sizeof path, "%s/%s", dir, want[k]);
         CHECK_MSG(access(path, F_OK) == 0, "missing %s", want[k]);
     }
     float *sv = NULL;
     int sr = 0, sc = 0;
-    snprintf(path, sizeof path, "%s/sw_001.npy", dir);
+    snprintf(path, sizeof path, "%s/sw_0001.npy", dir);
     CHECK(sp_npy_read_f32(&ctx, path, &sv, &sr, &sc) == SP_OK && sr == 3 && sc > 0);
     free(sv);
     /* --sweep 1: the one eye sits at the view-zone centre, not its edge */
     snprintf(cmd, sizeof cmd, "'%s' view '%s/fr.npy' -q --sweep 1 -o '%s/one.gif'", cli, dir,
              dir);
     CHECK(system(cmd) == 0);
-    snprintf(path, sizeof path, "%s/one_000.json", dir);
+    snprintf(path, sizeof path, "%s/one_0000.json", dir);
     s = sp_test_slurp(path);
     const char *ex = s ? strstr(s, "\"eye_x_mm\": ") : NULL;
     CHECK_MSG(ex && fabs(strtod(ex + 12, NULL)) < 1e-9, "%s", s ? s : "(none)");
