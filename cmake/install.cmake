@@ -4,6 +4,7 @@
 #   INCLUDEDIR/scanplane.h, INCLUDEDIR/scanplane/*.h
 #   LIBDIR/pkgconfig/scanplane.pc      pkg-config
 #   LIBDIR/cmake/Scanplane/            find_package(Scanplane)
+#   MANDIR/man1/scanplane.1            the manual page (docs/scanplane.1)
 #   SP_PYTHON_DIR/scanplane/           the Python package (ctypes)
 
 install(TARGETS scanplane RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -16,6 +17,7 @@ install(FILES ${CMAKE_SOURCE_DIR}/include/scanplane.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/scanplane
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_SOURCE_DIR}/docs/scanplane.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
 # --- pkg-config ------------------------------------------------------------
 # Requires.private / Libs.private: what a static link needs, from the stage

@@ -1,11 +1,20 @@
 # tests.cmake -- tests that are scripts rather than C executables.
 #   install/exports   libscanplane.so exports exactly the public headers'
 #                     functions (GCC only: it reads them with -aux-info)
+#   install/manpage   docs/scanplane.1 describes every verb and every option
+#                     of each verb's --help, and nothing that does not exist
+#   python/pytest     the Python package over the build tree
 # The installed tree itself (example programs through pkg-config and
 # find_package, the Python package) is tested by scripts/test-install.sh,
 # which scripts/test.sh runs after ctest.
 find_program(SP_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(SP_NM nm)
+if(SP_PYTHON3)
+  add_test(NAME install/manpage
+           COMMAND ${SP_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/install/check_manpage.py
+                   --cli $<TARGET_FILE:scanplane> --man ${CMAKE_SOURCE_DIR}/docs/scanplane.1)
+  set_tests_properties(install/manpage PROPERTIES LABELS quick ENVIRONMENT "${SP_TEST_ENV}")
+endif()
 if(SP_PYTHON3 AND SP_NM AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
   add_test(NAME install/exports
            COMMAND ${SP_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/install/check_exports.py

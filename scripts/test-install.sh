@@ -71,6 +71,12 @@ esac
   fail "pytest against the installed package"
 say "Python package under $pydir ok"
 
-# 4. The program.
+# 4. The program and its manual page.
 "$prefix/bin/scanplane" --version | grep -q '^scanplane ' || fail "scanplane --version"
+man1=$(find "$prefix" -path '*/man1/scanplane.1')
+[ -n "$man1" ] || fail "no man1/scanplane.1 under $prefix"
+if command -v groff >/dev/null 2>&1; then
+  groff -man -Tutf8 -P-c -P-b -P-u "$man1" 2>/dev/null | grep -q 'scanplane help VERB' ||
+    fail "$man1 does not format"
+fi
 say "installed tree under $prefix ok"

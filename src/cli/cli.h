@@ -73,8 +73,8 @@ int sp_cli_is_help(const char *s);
 /* ---- Frames (frames.c): one selection and one naming scheme ---------- */
 
 /* Help lines for --frames / --frame (each verb adds its default). */
-#define SP_CLI_FRAMES_HELP                                                        \
-    "  --frames SPEC      frames: all, N, or A-B (0-based, inclusive)\n"          \
+#define SP_CLI_FRAMES_HELP(dflt)                                                  \
+    "  --frames SPEC      frames: all, N or A-B (0-based, inclusive; default " dflt ")\n" \
     "  --frame N          one frame (the same as --frames N)\n"
 
 /* Consume --frames SPEC or --frame N at argv[*i] into *spec (checked, not

@@ -20,9 +20,9 @@ static const char HELP[] =
     "built-in tumbling cubes are used.\n"
     "\n"
     "  -o, --output FILE  point file to write (required)\n"
-    SP_CLI_FRAMES_HELP
-    "                     (default 0); with all or A-B each frame N goes to\n"
-    "                     FILE_NNNN.hiro (FILE without its extension)\n"
+    SP_CLI_FRAMES_HELP("0")
+    "                     with all or A-B, frame N goes to FILE_NNNN.hiro\n"
+    "                     (FILE: the -o name without its extension)\n"
     OCC_CLI_OPTS_HELP
     "  --strict           write the seed's point-file format only\n"
     "%s";

@@ -19,9 +19,9 @@ static const char HELP[] =
     "Options given here override the scene's view: mapping.\n"
     "\n"
     "  -o, --output FILE  output PNG (default preview.png)\n"
-    SP_CLI_FRAMES_HELP
-    "                     (default 0); with all or A-B each frame N goes to\n"
-    "                     OUT_NNNN.png (OUT without its extension)\n"
+    SP_CLI_FRAMES_HELP("0")
+    "                     with all or A-B, frame N goes to OUT_NNNN.png\n"
+    "                     (OUT: the -o name without .png)\n"
     "  --width W          image width in pixels (scene view or 800)\n"
     "  --height H         image height in pixels (scene view or 600)\n"
     "  --shading S        flat (polygon normals) or smooth (vertex normals)\n"

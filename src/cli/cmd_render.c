@@ -26,8 +26,7 @@ static const char HELP[] =
     "                                           view zone (numerical reconstruction)\n"
     "\n"
     "  -o, --output DIR   output directory (created if needed; required)\n"
-    SP_CLI_FRAMES_HELP
-    "                     (default all)\n"
+    SP_CLI_FRAMES_HELP("all")
     "  --formats LIST     fringe formats, comma separated (default npy,png,raw)\n"
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
