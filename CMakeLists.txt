@@ -30,6 +30,7 @@ find_package(PNG REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 find_library(GIF_LIB gif REQUIRED)
 find_library(M_LIB m REQUIRED)
 
@@ -53,7 +54,8 @@ endfunction()
 
 sp_stage(sp_core    DIRS core    DEPS PkgConfig::FYAML ${M_LIB})
 sp_stage(sp_io      DIRS io      DEPS sp_core PNG::PNG)
-sp_stage(sp_fringe  DIRS fringe  DEPS sp_core OpenMP::OpenMP_C)
+sp_stage(sp_facet   DIRS facet   DEPS sp_core PkgConfig::CERF ${M_LIB})
+sp_stage(sp_fringe  DIRS fringe  DEPS sp_core sp_facet OpenMP::OpenMP_C)
 sp_stage(sp_scene   DIRS scene   DEPS sp_core PkgConfig::ASSIMP PkgConfig::FYAML)
 sp_stage(sp_preview DIRS preview DEPS sp_scene sp_io)
 sp_stage(sp_occlude DIRS slice occlude DEPS sp_scene sp_io sp_fringe OpenMP::OpenMP_C)
@@ -61,6 +63,13 @@ sp_stage(sp_view    DIRS view    DEPS sp_io PkgConfig::FFTW ${GIF_LIB} OpenMP::O
 # The hot loop is built at -O3 whatever the build type; the vector width is
 # picked at run time inside the kernel (target_clones), not by -march.
 target_compile_options(sp_fringe PRIVATE -O3 -fno-math-errno)
+target_compile_options(sp_facet PRIVATE -O2 -fno-math-errno)
+# Generator of src/facet/erf45_table.h (run by hand; see the file).
+add_executable(gen_erf45 EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/tools/gen_erf45.c)
+target_link_libraries(gen_erf45 PRIVATE PkgConfig::CERF ${M_LIB})
+# Prints the error tables of docs/facet.md (run by hand).
+add_executable(facet_tables EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/tools/facet_tables.c)
+target_link_libraries(facet_tables PRIVATE sp_facet sp_core)
 
 file(GLOB CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(scanplane ${CLI_SRCS})

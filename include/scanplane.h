@@ -373,5 +373,6 @@ sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
+#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 
 #endif /* SCANPLANE_H */

@@ -3,7 +3,7 @@
 # Runs as root or through sudo; safe to run again.
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfyaml-dev libpng-dev libassimp-dev
-      libfftw3-dev libgif-dev libsleef-dev glmark2-data"
+      libfftw3-dev libgif-dev libsleef-dev libcerf-dev glmark2-data"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
