@@ -20,9 +20,9 @@ static void asymptotic_table(void)
 {
     static const double R[] = {0.5, 1, 2, 3, 4, 5, 6, 8, 10};
     static const int N[] = {1, 2, 3, 4, 6, 8, 10, 15, 20};
-    printf("| terms \\\\ \\|z\\| |");
+    printf("| terms |");
     for (size_t i = 0; i < sizeof R / sizeof R[0]; i++)
-        printf(" %g |", R[i]);
+        printf(" r = %g |", R[i]);
     printf("\n|---|");
     for (size_t i = 0; i < sizeof R / sizeof R[0]; i++)
         printf("---|");
@@ -70,9 +70,9 @@ static void error_map(const char *title, const sp_facet_opts *o)
     static const double D[] = {20, 50, 100, 200};
     sp_display d;
     sp_display_default(&d);
-    printf("\n%s\n\n| length \\\\ distance |", title);
+    printf("\n%s\n\n| length | ", title);
     for (size_t i = 0; i < 4; i++)
-        printf(" %g mm |", D[i]);
+        printf(" R = %g mm |", D[i]);
     printf("\n|---|---|---|---|---|\n");
     for (size_t j = 0; j < sizeof L / sizeof L[0]; j++) {
         printf("| %g um |", L[j]);

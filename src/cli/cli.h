@@ -19,6 +19,8 @@ int sp_cmd_view(int argc, char **argv);
 
 /* The occlusion part of `scanplane bench` (cmd_bench_occlude.c). */
 int sp_bench_occlusion(sp_context *ctx, int quick);
+/* The facet part of `scanplane bench` (cmd_bench_facet.c). */
+int sp_bench_facets(sp_context *ctx, const sp_display *d, int quick);
 
 /* Options shared by the computing verbs. */
 typedef struct sp_cli_common {

@@ -25,7 +25,8 @@ static const char BENCH_HELP[] =
     "the display, default MIT Mark I: 64 x 32768 samples) and prints point-sample\n"
     "updates per second for the reference backend (1 thread) and the fast backend\n"
     "(1 thread and N threads), their ratios and the per-line relative RMS error\n"
-    "between fast and reference; then runs the occlusion benchmark.\n"
+    "between fast and reference; then the same for facets (facet-sample updates\n"
+    "per second, docs/facet.md) and the occlusion benchmark.\n"
     "\n"
     "  --quick            a smaller scene and shorter timings (~1 s)\n"
     "  --points N         points per scanplane (default 256, quick 64)\n"
@@ -318,6 +319,9 @@ int sp_cmd_bench(int argc, char **argv)
     if (rc)
         return rc;
     if (run_fringe_bench(&c, &o))
+        return 1;
+    fflush(stdout);
+    if (sp_bench_facets(&c.ctx, &c.display, o.quick))
         return 1;
     fflush(stdout);
     if (sp_bench_occlusion(&c.ctx, o.quick)) {

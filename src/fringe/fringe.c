@@ -63,6 +63,16 @@ static int last_sample_at_or_before(const fr_setup *s, double b)
 
 int fr_runs_begin(fr_runs *it, const fr_setup *s, const sp_emitter *e)
 {
+    if (e->kind != SP_EMIT_POINT) { /* facets: fringe_facet.c */
+        it->x_lo = 1.0;
+        it->x_hi = 0.0;
+        return 0;
+    }
+    return fr_runs_begin_any(it, s, e);
+}
+
+int fr_runs_begin_any(fr_runs *it, const fr_setup *s, const sp_emitter *e)
+{
     it->s = s;
     it->e = e;
     it->next_region = 0;
@@ -199,7 +209,9 @@ static int all_finite(const sp_emitter *e)
 {
     return isfinite(e->x) && isfinite(e->z) && isfinite(e->amplitude) &&
            isfinite(e->phase) &&
-           (e->amp.kind != SP_AMP_LINEAR || isfinite(e->amp.a_end));
+           (e->amp.kind != SP_AMP_LINEAR || isfinite(e->amp.a_end)) &&
+           (e->kind != SP_EMIT_FACET ||
+            (isfinite(e->x2) && isfinite(e->z2) && isfinite(e->tilt)));
 }
 
 static sp_status check_regions(sp_context *ctx, const sp_emitter *e,
@@ -232,7 +244,28 @@ static const double MAX_PHASE = 1e9;
 
 static int phase_ok(double k, const sp_emitter *e)
 {
-    return k * (fabs(e->x) + fabs(e->z)) <= MAX_PHASE;
+    return k * (fabs(e->x) + fabs(e->z)) <= MAX_PHASE &&
+           (e->kind != SP_EMIT_FACET || k * (fabs(e->x2) + fabs(e->z2)) <= MAX_PHASE);
+}
+
+/* A facet's own checks (docs/facet.md): end 2 behind the hologram, a
+ * constant amplitude, a known kind. */
+static sp_status check_kind(sp_context *ctx, const sp_emitter *e, const char *where, int i)
+{
+    if (e->kind == SP_EMIT_POINT)
+        return SP_OK;
+    if (e->kind != SP_EMIT_FACET)
+        return sp_fail(ctx, SP_ERR_INVALID, "%semitter %d: unknown emitter kind %d", where,
+                       i, (int)e->kind);
+    if (!(e->z2 < 0))
+        return sp_fail(ctx, SP_ERR_RANGE,
+                       "%semitter %d: facet end 2 at (x, z) = (%g, %g) mm is not behind the "
+                       "hologram (z must be < 0)", where, i, e->x2, e->z2);
+    if (e->amp.kind != SP_AMP_CONSTANT)
+        return sp_fail(ctx, SP_ERR_UNSUPPORTED,
+                       "%semitter %d: a facet takes a constant amplitude (its total E0), not "
+                       "an amplitude function", where, i);
+    return SP_OK;
 }
 
 sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
@@ -248,7 +281,7 @@ sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
         const sp_emitter *e = &line->pts[i];
         if (!all_finite(e))
             return sp_fail(ctx, SP_ERR_RANGE,
-                           "%semitter %d: non-finite position, amplitude or phase "
+                           "%semitter %d: non-finite position, amplitude, phase, facet end or tilt "
                            "(x = %g, z = %g, a = %g, phase = %g)",
                            where, i, e->x, e->z, e->amplitude, e->phase);
         if (!(e->z < 0))
@@ -261,10 +294,9 @@ sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
                            "%semitter %d at (x, z) = (%g, %g) mm: too far from the "
                            "hologram (k (|x| + |z|) > %g rad cannot be computed "
                            "accurately)", where, i, e->x, e->z, MAX_PHASE);
-        if (e->kind != SP_EMIT_POINT)
-            return sp_fail(ctx, SP_ERR_UNSUPPORTED,
-                           "%semitter %d: only point sources are summed here (kind %d)",
-                           where, i, (int)e->kind);
+        sp_status sk = check_kind(ctx, e, where, i);
+        if (sk)
+            return sk;
         if (e->amp.kind == SP_AMP_CUSTOM && !e->amp.fill)
             return sp_fail(ctx, SP_ERR_INVALID,
                            "%semitter %d: custom amplitude without a fill function", where, i);
@@ -289,7 +321,7 @@ size_t sp_fringe_line_updates(const sp_display *d, const sp_line *line)
         fr_runs it;
         int i0, n;
         if (!all_finite(e) || !(e->z < 0) || !phase_ok(s.k, e) ||
-            !fr_runs_begin(&it, &s, e))
+            !fr_runs_begin_any(&it, &s, e))
             continue;
         while (fr_runs_next(&it, &i0, &n))
             total += (size_t)n;
@@ -312,11 +344,13 @@ static void accumulate_line(const fr_setup *s, const sp_line *line,
         if (s->full)
             memset(w->dim, 0, n * sizeof *w->dim);
         fr_accumulate_reference(s, line, w);
+        fr_accumulate_facets_reference(s, line, w);
     } else {
         memset(w->fre, 0, n * sizeof *w->fre);
         if (s->full)
             memset(w->fim, 0, n * sizeof *w->fim);
         fr_accumulate_fast(s, line, w);
+        fr_accumulate_facets_fast(s, line, w);
     }
 }
 

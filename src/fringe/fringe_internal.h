@@ -48,8 +48,11 @@ typedef struct fr_runs {
     int last;          /* last sample index handed out, -1 at first  */
 } fr_runs;
 
-/* Returns 0 when the emitter contributes nothing at all. */
+/* Returns 0 when the emitter contributes nothing at all.  fr_runs_begin is
+ * for the point backends: it also returns 0 for facets, which
+ * fringe_facet.c sums (through fr_runs_begin_any, any kind). */
 int fr_runs_begin(fr_runs *it, const fr_setup *s, const sp_emitter *e);
+int fr_runs_begin_any(fr_runs *it, const fr_setup *s, const sp_emitter *e);
 int fr_runs_next(fr_runs *it, int *i0, int *n);
 
 /* Linear amplitude at x (SP_AMP_LINEAR): e->amplitude at x_lo, a_end at x_hi. */
@@ -85,6 +88,13 @@ void fr_work_free(fr_work *w);
 void fr_accumulate_reference(const fr_setup *s, const sp_line *line,
                              fr_work *w);
 void fr_accumulate_fast(const fr_setup *s, const sp_line *line, fr_work *w);
+
+/* The facet path (fringe_facet.c): adds every SP_EMIT_FACET emitter of the
+ * line, after the point backend, into the same accumulators. */
+void fr_accumulate_facets_reference(const fr_setup *s, const sp_line *line,
+                                    fr_work *w);
+void fr_accumulate_facets_fast(const fr_setup *s, const sp_line *line,
+                               fr_work *w);
 
 /* The fast backend's builds (fringe_fast.c). */
 enum { FR_ISA_BASE = 0, FR_ISA_V3 = 1, FR_ISA_V4 = 2 };

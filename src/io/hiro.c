@@ -8,9 +8,12 @@
  * Scanplanes follow in order; a point whose ordinal is 0 starts the next
  * scanplane (the first point of the file is in scanplane 0).  Extensions: '#'
  * comments, blank lines, the directive `scanplane J`, a five-field line
- * (visible everywhere, nregions = -1), and `linear a_end` (SP_AMP_LINEAR).
+ * (visible everywhere, nregions = -1), `linear a_end` (SP_AMP_LINEAR), and
+ * `facet x2 z2 [tilt psi]` (SP_EMIT_FACET, hiro_facet.c) at the end of the
+ * point line or on the line after it.
  */
 #include "scanplane.h"
+#include "io/io_internal.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -164,9 +167,12 @@ static sp_status parse_tail(hiro_reader *r, int first, int nreg, sp_emitter *e)
     char q[64];
     if (first > r->ntok)
         return SP_OK;
+    if (!strcmp(r->tok[first - 1], "facet"))
+        return sp_hiro_parse_facet(r->ctx, r->name, r->line, r->tok, r->ntok, first, e);
     if (strcmp(r->tok[first - 1], "linear"))
         return field_fail(r, first, nreg,
-                          "unexpected %s (after the regions only 'linear A_END' may follow)",
+                          "unexpected %s (after the regions only 'linear A_END' or "
+                          "'facet X2 Z2 [tilt PSI]' may follow)",
                           quoted(r->tok[first - 1], q, sizeof q));
     if (first + 1 > r->ntok)
         return field_fail(r, first, nreg, "%s needs the amplitude at the high-x end",
@@ -174,6 +180,9 @@ static sp_status parse_tail(hiro_reader *r, int first, int nreg, sp_emitter *e)
     sp_status s = parse_num(r, first + 1, nreg, &e->amp.a_end);
     if (s)
         return s;
+    if (first + 2 <= r->ntok && !strcmp(r->tok[first + 1], "facet"))
+        return field_fail(r, first + 2, nreg, "%s: a facet takes a constant amplitude "
+                          "('linear' and 'facet' cannot be combined)", "'facet'");
     if (first + 2 <= r->ntok)
         return field_fail(r, first + 2, nreg, "extra token %s",
                           quoted(r->tok[first + 1], q, sizeof q));
@@ -206,8 +215,8 @@ static sp_status parse_point(hiro_reader *r, sp_emitter *e, long *ordinal, sp_ex
                           "(got %s)", r->tok[2]);
     if (r->ntok == 5)
         return SP_OK; /* no region count: visible over the whole line */
-    if (!strcmp(r->tok[5], "linear"))
-        return parse_tail(r, 6, -2, e); /* no count, but an amplitude function */
+    if (!strcmp(r->tok[5], "linear") || !strcmp(r->tok[5], "facet"))
+        return parse_tail(r, 6, -2, e); /* no count, but an amplitude function or facet */
     long n;
     if ((s = parse_int(r, 6, 0, HIRO_MAX_REGIONS, &n))) {
         if (r->tok[5][0] == '-')
@@ -289,7 +298,7 @@ sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_poi
     size_t bufcap = 0;
     sp_extent *regions = NULL;
     long regcap = 0, current = -1;
-    int pinned = 0;
+    int pinned = 0, last_point = 0; /* last_point: the previous line placed a point */
     sp_status s = SP_OK;
     ssize_t len;
     errno = 0;
@@ -307,6 +316,21 @@ sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_poi
             text += 3;
         if ((s = tokenize(&r, text)) || r.ntok == 0)
             continue;
+        if (!strcmp(r.tok[0], "facet")) { /* `facet X2 Z2 [tilt PSI]` extends the point above */
+            sp_line *l = last_point ? &ps->lines[current] : NULL;
+            sp_emitter *e = l && l->count > 0 ? &l->pts[l->count - 1] : NULL;
+            if (!e || e->kind != SP_EMIT_POINT)
+                s = sp_fail(ctx, SP_ERR_PARSE,
+                            "%s:%ld: field 1 (facet): a 'facet X2 Z2 [tilt PSI]' line must "
+                            "follow the point line it extends (only blank and comment lines "
+                            "between)%s", r.name, r.line,
+                            e ? " (that point is already a facet)" : "");
+            else
+                s = sp_hiro_parse_facet(ctx, r.name, r.line, r.tok, r.ntok, 1, e);
+            last_point = 0;
+            continue;
+        }
+        last_point = 0;
         if (is_directive(&r)) {
             long j = 0;
             if (!(s = parse_directive(&r, current, &j))) {
@@ -321,6 +345,7 @@ sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_poi
         long ordinal;
         if (!(s = parse_point(&r, &e, &ordinal, &regions, &regcap)))
             s = place_point(&r, ps, &current, &pinned, ordinal, &e);
+        last_point = !s;
     }
     if (!s && ferror(f))
         s = sp_fail(ctx, SP_ERR_IO, "%s:%ld: read error: %s", r.name, r.line + 1,
@@ -363,6 +388,8 @@ static sp_status check_emitter(sp_context *ctx, const char *name, int j, int i,
         why = "the linear amplitude's end value is not finite";
     else if (e->nregions < -1 || (e->nregions > 0 && !e->regions))
         why = "bad region count";
+    else
+        why = sp_hiro_facet_problem(e, strict);
     for (int k = 0; !why && k < e->nregions; k++) {
         const sp_extent *g = &e->regions[k];
         if (!isfinite(g->start) || !isfinite(g->end) || g->end < g->start ||
@@ -407,6 +434,7 @@ static void write_point(FILE *f, int ordinal, const sp_emitter *e, int strict)
         fprintf(f, " %.17g %.17g", e->regions[k].start, e->regions[k].end);
     if (e->amp.kind == SP_AMP_LINEAR)
         fprintf(f, " linear %.17g", e->amp.a_end);
+    sp_hiro_write_facet(f, e);
     fputc('\n', f);
 }
 
@@ -420,7 +448,7 @@ sp_status sp_hiro_write_stream(sp_context *ctx, FILE *f, const char *name,
     if (!strict)
         fprintf(f, "# scanplane point file (Hiroshified, seed Appendix A, with extensions)\n"
                    "# ordinal x_mm z_mm phase_rad amplitude [n start_mm end_mm ...] "
-                   "[linear a_end]\n");
+                   "[linear a_end | facet x2_mm z2_mm [tilt rad]]\n");
     int last = -1; /* the scanplane the reader would be in */
     for (int j = 0; j < ps->nlines; j++) {
         const sp_line *l = &ps->lines[j];

@@ -22,4 +22,14 @@ void sp_png_image_free(sp_png_image *im);
 /* The grey level (0..2^bits-1) at (r, c). */
 unsigned sp_png_pixel(const sp_png_image *im, int r, int c);
 
+/* Facets in point files (hiro_facet.c).  Parse `facet X2 Z2 [tilt PSI]`
+ * starting at token `first` (1-based) of a line of ntok tokens into *e
+ * (which becomes SP_EMIT_FACET); errors "name:line: field N (what): ...". */
+sp_status sp_hiro_parse_facet(sp_context *ctx, const char *name, long line, char **tok,
+                              int ntok, int first, sp_emitter *e);
+/* Why e cannot be written (NULL when it can, or is a point). */
+const char *sp_hiro_facet_problem(const sp_emitter *e, int strict);
+/* Append " facet X2 Z2 [tilt PSI]" for a facet; nothing for a point. */
+void sp_hiro_write_facet(FILE *f, const sp_emitter *e);
+
 #endif
