@@ -418,6 +418,21 @@ int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
 /* Read a point file into *ps (initialised by the call; free with
  * sp_pointset_free).  Errors name file:line:field and the reason. */
 sp_status sp_hiro_read(sp_context *ctx, const char *path, sp_pointset *ps);
+/* Where the points of a point file came from: line[j][i] is the 1-based
+ * line of the file that gave point i of scanplane j (for errors found
+ * later, at the fringe stage). */
+typedef struct sp_hiro_origin {
+    int nlines;
+    long **line;
+    int *count, *cap;
+} sp_hiro_origin;
+/* sp_hiro_read that also fills *origin (allocated by the call; free with
+ * sp_hiro_origin_free, also safe after a failure).  origin may be NULL. */
+sp_status sp_hiro_read_origin(sp_context *ctx, const char *path, sp_pointset *ps,
+                              sp_hiro_origin *origin);
+/* The line of point i of scanplane j; 0 when unknown. */
+long sp_hiro_origin_line(const sp_hiro_origin *o, int j, int i);
+void sp_hiro_origin_free(sp_hiro_origin *o);
 /* Same, from an open stream; `name` is used in messages. */
 sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name,
                               sp_pointset *ps);

@@ -96,6 +96,11 @@ int sp_cli_frames_resolve(const char *verb, const char *spec, const char *scene,
  * "dir/x_0007.png"; "dir/x", 7 -> "dir/x_0007". */
 void sp_cli_frame_path(char *buf, size_t n, const char *base, int index);
 
+/* The fringe stage's checks of the points read from point file `name`
+ * (point_check.c): each error names name:line (from o). */
+sp_status sp_cli_check_points(sp_context *ctx, const char *name, const sp_pointset *ps,
+                              const sp_hiro_origin *o, const sp_display *d);
+
 /* Create a directory and its parents (mkdir -p); 0 on success. */
 int sp_cli_mkdirs(const char *path);
 

@@ -96,11 +96,13 @@ static int parse_args(fringe_args *a, int argc, char **argv)
 /* Compute the frame of ps on d and write every output.  Lines of ps past
  * the display must be empty (checked). */
 static int compute_and_write(sp_context *ctx, const sp_display *d, const char *name,
-                             const sp_pointset *ps, const sp_encode_opts *enc,
-                             const char *const *outputs, int n)
+                             const sp_pointset *ps, const sp_hiro_origin *origin,
+                             const sp_encode_opts *enc, const char *const *outputs, int n)
 {
-    if (sp_hiro_check_display(ctx, name, ps, d))
+    if (sp_cli_check_points(ctx, name, ps, origin, d))
         return sp_cli_error(ctx);
+    if (sp_pointset_count(ps) == 0)
+        sp_warn(ctx, "%s: no points: the fringe is blank", name);
     sp_pointset view = *ps; /* shallow: the lines that fit the display */
     if (view.nlines > d->scanplanes)
         view.nlines = d->scanplanes;
@@ -136,10 +138,12 @@ int sp_cmd_fringe(int argc, char **argv)
         return 1;
     sp_context *ctx = &a.common.ctx;
     sp_pointset ps;
-    if (sp_hiro_read(ctx, a.points, &ps))
+    sp_hiro_origin origin;
+    if (sp_hiro_read_origin(ctx, a.points, &ps, &origin))
         return sp_cli_error(ctx);
-    r = compute_and_write(ctx, &a.common.display, a.points, &ps, &a.enc, a.outputs,
+    r = compute_and_write(ctx, &a.common.display, a.points, &ps, &origin, &a.enc, a.outputs,
                           a.noutputs);
+    sp_hiro_origin_free(&origin);
     sp_pointset_free(&ps);
     return r;
 }

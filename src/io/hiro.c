@@ -24,7 +24,10 @@
 /* Largest scanplane index a file may name: keeps a hostile directive from
  * allocating gigabytes of empty lines. */
 #define HIRO_MAX_SCANPLANE 1000000
-#define HIRO_MAX_REGIONS (1 << 24)
+/* Most regions one point may have (2^21 > 10^6), and so most tokens one
+ * line may hold: with point_line_mb these bound one line's memory. */
+#define HIRO_MAX_REGIONS (1 << 21)
+#define HIRO_MAX_TOKENS (2 * HIRO_MAX_REGIONS + 16)
 /* Strict writes of "visible everywhere": one region wider than any display. */
 #define HIRO_STRICT_WHOLE_MM 1e9
 
@@ -38,6 +41,8 @@ typedef struct {
     char **tok;
     int ntok, cap;
     char what[64];
+    long points, max_points;   /* points placed, and the limit point_count */
+    sp_hiro_origin *origin;    /* NULL, or where each point's line is kept */
 } hiro_reader;
 
 /* The name of field k (1-based) of a point line with nreg regions (-1:
@@ -115,6 +120,10 @@ static sp_status tokenize(hiro_reader *r, char *buf)
             p++;
         if (!*p || *p == '#')
             return SP_OK;
+        if (r->ntok >= HIRO_MAX_TOKENS)
+            return sp_fail(r->ctx, SP_ERR_PARSE, "%s:%ld: more than %d fields on one line "
+                           "(a point has at most %d regions)", r->name, r->line,
+                           HIRO_MAX_TOKENS, HIRO_MAX_REGIONS);
         if (r->ntok == r->cap) {
             int cap = r->cap ? 2 * r->cap : 32;
             char **t = cap > 0 && cap < INT_MAX / 2 ? realloc(r->tok, (size_t)cap * sizeof *t)
@@ -273,6 +282,59 @@ static sp_status parse_directive(hiro_reader *r, long current, long *j)
     return SP_OK;
 }
 
+/* ---- where each point came from --------------------------------------- */
+
+void sp_hiro_origin_free(sp_hiro_origin *o)
+{
+    if (!o)
+        return;
+    for (int j = 0; j < o->nlines; j++)
+        free(o->line[j]);
+    free(o->line);
+    free(o->count);
+    free(o->cap);
+    memset(o, 0, sizeof *o);
+}
+
+static int origin_add(sp_hiro_origin *o, int j, long line)
+{
+    if (j >= o->nlines) {
+        int n = j + 1 > 2 * o->nlines ? j + 1 : 2 * o->nlines;
+        long **l = realloc(o->line, (size_t)n * sizeof *l);
+        if (l)
+            o->line = l;
+        int *c = l ? realloc(o->count, (size_t)n * sizeof *c) : NULL;
+        if (c)
+            o->count = c;
+        int *k = c ? realloc(o->cap, (size_t)n * sizeof *k) : NULL;
+        if (!k)
+            return -1;
+        o->cap = k;
+        for (int i = o->nlines; i < n; i++) {
+            o->line[i] = NULL;
+            o->count[i] = o->cap[i] = 0;
+        }
+        o->nlines = n;
+    }
+    if (o->count[j] == o->cap[j]) {
+        int cap = o->cap[j] ? 2 * o->cap[j] : 16;
+        long *l = cap > 0 ? realloc(o->line[j], (size_t)cap * sizeof *l) : NULL;
+        if (!l)
+            return -1;
+        o->line[j] = l;
+        o->cap[j] = cap;
+    }
+    o->line[j][o->count[j]++] = line;
+    return 0;
+}
+
+long sp_hiro_origin_line(const sp_hiro_origin *o, int j, int i)
+{
+    if (!o || j < 0 || j >= o->nlines || i < 0 || i >= o->count[j])
+        return 0;
+    return o->line[j][i];
+}
+
 /* Place one parsed point: the scanplane bookkeeping of the format. */
 static sp_status place_point(hiro_reader *r, sp_pointset *ps, long *current, int *pinned,
                              long ordinal, const sp_emitter *e)
@@ -285,30 +347,55 @@ static sp_status place_point(hiro_reader *r, sp_pointset *ps, long *current, int
     if (*current > HIRO_MAX_SCANPLANE)
         return sp_fail(r->ctx, SP_ERR_PARSE, "%s:%ld: field 1 (ordinal): more than %d "
                        "scanplanes", r->name, r->line, HIRO_MAX_SCANPLANE + 1);
-    if (sp_pointset_add(ps, (int)*current, e))
+    if (++r->points > r->max_points)
+        return sp_fail(r->ctx, SP_ERR_RANGE, "%s:%ld: more than %ld points (the limit "
+                       "point_count; raise it with --limit point_count=N)", r->name, r->line,
+                       r->max_points);
+    if (sp_pointset_add(ps, (int)*current, e) ||
+        (r->origin && origin_add(r->origin, (int)*current, r->line)))
         return sp_fail(r->ctx, SP_ERR_NOMEM, "%s:%ld: out of memory", r->name, r->line);
     return SP_OK;
 }
 
-sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_pointset *ps)
+/* A failure of the line reader, located. */
+static sp_status lines_fail(sp_context *ctx, const char *name, const sp_lines *lr)
+{
+    switch (lr->why) {
+    case SP_LINES_TOO_LONG:
+        return sp_fail(ctx, SP_ERR_RANGE, "%s:%ld: line longer than %g MiB (the limit "
+                       "point_line_mb; raise it with --limit point_line_mb=MIB)", name,
+                       lr->number, (double)lr->max / 1048576.0);
+    case SP_LINES_NUL:
+        return sp_fail(ctx, SP_ERR_PARSE, "%s:%ld: NUL byte in the line (not a text file?)",
+                       name, lr->number);
+    case SP_LINES_READ_ERROR:
+        return sp_fail(ctx, SP_ERR_IO, "%s:%ld: read error: %s", name, lr->number,
+                       strerror(lr->err));
+    default:
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s:%ld: out of memory", name, lr->number);
+    }
+}
+
+static sp_status read_points(sp_context *ctx, FILE *f, const char *name, sp_pointset *ps,
+                             sp_hiro_origin *origin)
 {
     sp_pointset_init(ps, 0);
-    hiro_reader r = {ctx, name ? name : "(stream)", 0, NULL, 0, 0, ""};
-    char *buf = NULL;
-    size_t bufcap = 0;
+    if (origin)
+        memset(origin, 0, sizeof *origin);
+    hiro_reader r = {ctx, name ? name : "(stream)", 0, NULL, 0, 0, "", 0, 0, origin};
+    r.max_points = (long)sp_limit(&ctx->limits, &ctx->limits.point_count);
+    sp_lines lr;
+    sp_lines_init(&lr, f, (size_t)(sp_limit(&ctx->limits, &ctx->limits.point_line_mb) *
+                                   1048576.0));
     sp_extent *regions = NULL;
     long regcap = 0, current = -1;
     int pinned = 0, last_point = 0; /* last_point: the previous line placed a point */
     sp_status s = SP_OK;
-    ssize_t len;
-    errno = 0;
-    while (!s && (len = getline(&buf, &bufcap, f)) >= 0) {
-        r.line++;
-        if (memchr(buf, '\0', (size_t)len)) {
-            s = sp_fail(ctx, SP_ERR_PARSE, "%s:%ld: NUL byte in the line (not a text file?)",
-                        r.name, r.line);
-            break;
-        }
+    int got;
+    while (!s && (got = sp_lines_next(&lr)) > 0) {
+        r.line = lr.number;
+        char *buf = lr.line;
+        size_t len = lr.len;
         /* A UTF-8 byte-order mark (editors on some systems write one) is
          * not part of the first field. */
         char *text = buf;
@@ -347,26 +434,43 @@ sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_poi
             s = place_point(&r, ps, &current, &pinned, ordinal, &e);
         last_point = !s;
     }
-    if (!s && ferror(f))
-        s = sp_fail(ctx, SP_ERR_IO, "%s:%ld: read error: %s", r.name, r.line + 1,
-                    strerror(errno));
-    free(buf);
+    if (!s && got < 0)
+        s = lines_fail(ctx, r.name, &lr);
+    if (!s && lr.number == 0)
+        s = sp_fail(ctx, SP_ERR_PARSE, "%s: the file is empty (0 bytes): not a point file",
+                    r.name);
+    sp_lines_free(&lr);
     free(regions);
     free(r.tok);
-    if (s)
+    if (s) {
         sp_pointset_free(ps);
+        sp_hiro_origin_free(origin);
+    }
+    return s;
+}
+
+sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name, sp_pointset *ps)
+{
+    return read_points(ctx, f, name, ps, NULL);
+}
+
+sp_status sp_hiro_read_origin(sp_context *ctx, const char *path, sp_pointset *ps,
+                              sp_hiro_origin *origin)
+{
+    sp_pointset_init(ps, 0);
+    if (origin)
+        memset(origin, 0, sizeof *origin);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    sp_status s = read_points(ctx, f, path, ps, origin);
+    fclose(f);
     return s;
 }
 
 sp_status sp_hiro_read(sp_context *ctx, const char *path, sp_pointset *ps)
 {
-    sp_pointset_init(ps, 0);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return sp_fail(ctx, SP_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    sp_status s = sp_hiro_read_stream(ctx, f, path, ps);
-    fclose(f);
-    return s;
+    return sp_hiro_read_origin(ctx, path, ps, NULL);
 }
 
 /* ---- writing ------------------------------------------------------------ */

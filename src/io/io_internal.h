@@ -22,6 +22,31 @@ void sp_png_image_free(sp_png_image *im);
 /* The grey level (0..2^bits-1) at (r, c). */
 unsigned sp_png_pixel(const sp_png_image *im, int r, int c);
 
+/* Bounded line reading (lineread.c): sp_lines_next gives the next line
+ * (with its '\n', NUL-terminated, in r->line, r->len bytes, line number
+ * r->number) and returns 1, 0 at the end of the stream, or -1 with r->why
+ * (r->number is then the line at fault):
+ * a line longer than max_line bytes, a NUL byte (line r->number), a read
+ * error (errno in r->err) or no memory.  Never more than max_line bytes
+ * are held, whatever the stream. */
+#define SP_LINES_CHUNK 65536
+typedef enum { SP_LINES_TOO_LONG = 1, SP_LINES_NUL, SP_LINES_READ_ERROR,
+               SP_LINES_NOMEM } sp_lines_why;
+typedef struct sp_lines {
+    FILE *f;
+    size_t max;
+    char *line;
+    size_t len, cap;
+    long number;
+    unsigned char *buf;
+    size_t at, end;
+    sp_lines_why why;
+    int err;
+} sp_lines;
+void sp_lines_init(sp_lines *r, FILE *f, size_t max_line);
+int sp_lines_next(sp_lines *r);
+void sp_lines_free(sp_lines *r);
+
 /* Facets in point files (hiro_facet.c).  Parse `facet X2 Z2 [tilt PSI]`
  * starting at token `first` (1-based) of a line of ntok tokens into *e
  * (which becomes SP_EMIT_FACET); errors "name:line: field N (what): ...". */
