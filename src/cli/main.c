@@ -19,6 +19,7 @@ static const verb VERBS[] = {
     {"preview", sp_cmd_preview, "scene -> 2-D preview image from the view-zone centre"},
     {"view", sp_cmd_view, "fringe -> what an eye in the view zone sees"},
     {"demo", sp_cmd_demo, "a built-in point scene computed end to end"},
+    {"facets", sp_cmd_facets, "microfacet distribution -> its statistics (analytic, Monte Carlo)"},
     {"bench", sp_cmd_bench, "speed figures of the fringe and occlusion stages"},
 };
 #define NVERBS (sizeof VERBS / sizeof VERBS[0])

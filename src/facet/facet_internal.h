@@ -30,4 +30,11 @@ double fc_falloff_alpha(const sp_display *d);
 double complex fc_piece_envelope(const sp_facet_piece *p, double k, double alpha_f,
                                  sp_facet_beta beta, double x, double *R_out);
 
+/* erfinv(y) for y in [-1, 1] (facet_dist.c); +-inf at +-1. */
+double fc_erfinv(double y);
+/* The range [l-, l+] of a distribution's lengths; theta_m(l) of the
+ * length-dependent angle distribution (eq. 6.25). */
+void fc_length_range(const sp_facet_dist *f, double *lo, double *hi);
+double fc_theta_max(const sp_facet_dist *f, double l);
+
 #endif

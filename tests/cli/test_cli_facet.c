@@ -1,7 +1,10 @@
 /*
  * test_cli_facet.c -- the facet verbs and files end to end through the
  * program: `scanplane fringe` renders a hand-written facet file exactly as
- * the library computes it.
+ * the library computes it; `scanplane facets` on every example facets file
+ * (text and --json: exactly the four keys, sampled within 3 standard errors
+ * of analytic, the seed's worked example's numbers); malformed facets files
+ * give file:line:column errors with suggestions and exit status 1.
  */
 #include "harness.h"
 #include "scanplane.h"
@@ -46,8 +49,111 @@ TEST(cli_fringe_renders_hand_written_facets)
     sp_pointset_free(&ps);
 }
 
+
+/* The number after "KEY": {"FIELD": in a --json output; NAN if absent. */
+static double json_get(const char *text, const char *key, const char *field)
+{
+    char pat[96];
+    snprintf(pat, sizeof pat, "\"%s\": {", key);
+    const char *p = strstr(text, pat);
+    if (!p)
+        return NAN;
+    const char *end = strchr(p, '}');
+    snprintf(pat, sizeof pat, "\"%s\": ", field);
+    const char *q = strstr(p, pat);
+    if (!q || (end && q > end))
+        return NAN;
+    return strtod(q + strlen(pat), NULL);
+}
+
+TEST(facets_verb_on_every_example)
+{
+    static const char *const files[] = {"uniform", "gaussian", "linear", "length_dependent",
+                                        "beckmann5", "seed_6_3_2"};
+    static const char *const keys[] = {"mean_width", "mean_height", "var_width", "var_height"};
+    for (int i = 0; i < 6; i++) {
+        char path[512], args[1024];
+        sp_test_path(path, sizeof path, "SP_SOURCE_DIR", "examples/facets/");
+        snprintf(args, sizeof args, "facets %s%s.yaml --json -q", path, files[i]);
+        CHECK(SP_TEST_RUN(args, "cli_facets.json") == 0);
+        char *out = sp_test_slurp("cli_facets.json");
+        CHECK(out != NULL);
+        if (!out)
+            continue;
+        int nkeys = 0;
+        for (const char *p = out; (p = strstr(p, "\": {")); p++)
+            nkeys++;
+        CHECK_MSG(nkeys == 4, "%s: %d objects", files[i], nkeys);
+        for (int k = 0; k < 4; k++) {
+            double a = json_get(out, keys[k], "analytic"), s = json_get(out, keys[k], "sampled");
+            double e = json_get(out, keys[k], "stderr");
+            CHECK_MSG(isfinite(a) && isfinite(s) && isfinite(e), "%s %s", files[i], keys[k]);
+            CHECK_MSG(fabs(s - a) <= 3 * e + 1e-12 * (1 + fabs(a)), "%s %s: %g vs %g (%g)",
+                      files[i], keys[k], a, s, e);
+        }
+        if (!strcmp(files[i], "seed_6_3_2")) {
+            CHECK_NEAR(json_get(out, "mean_width", "analytic"), 2.422, 5e-4);
+            CHECK_NEAR(json_get(out, "var_height", "analytic"), 40.50, 5e-3);
+        }
+        free(out);
+        snprintf(args, sizeof args, "facets %s%s.yaml -q --samples 1000 --seed 4", path,
+                 files[i]);
+        CHECK(SP_TEST_RUN(args, "cli_facets.txt") == 0);
+        out = sp_test_slurp("cli_facets.txt");
+        CHECK(out && strstr(out, "mean width") && strstr(out, "1000 facets sampled (seed 4)"));
+        free(out);
+    }
+}
+
+TEST(facets_file_errors)
+{
+    static const struct {
+        const char *text, *want;
+    } cases[] = {
+        {"facets:\n  lenght: {uniform: [1, 16]}\n", "cli_bad.yaml:2:3: unknown key 'lenght'"},
+        {"facets:\n  lenght: {uniform: [1, 16]}\n", "did you mean 'length'"},
+        {"facets:\n  length: {uniform: [1, 16], linear: {range: [1, 2], ratio: 2}}\n",
+         "not both 'uniform' and 'linear'"},
+        {"facets:\n  length: {}\n", "'length' needs one of: uniform, linear, discrete"},
+        {"facets:\n  length: {linear: {range: [1, 16]}}\n", "needs 'range: [lo, hi]' and 'ratio: R'"},
+        {"facets:\n  angle: {gaussian_deg: 22.5, renormalise: maybe}\n",
+         "'renormalise' must be true or false"},
+        {"facets:\n  angle: {uniform_deg: [-90, 90], renormalise: true}\n",
+         "'renormalise' goes with 'gaussian_deg' only"},
+        {"facets:\n  angle: {discrete_deg: {values: [-10, 0, 10], weights: [1, 1, 2]}}\n",
+         "value -10 deg has probability"},
+        {"facets:\n  angle: {discrete_deg: {values: [-10, 10], weights: [1]}}\n",
+         "2 values but 1 weights"},
+        {"facets:\n  length: {uniform: [1, 2]}\n  angle: {beckmann5: true}\n",
+         "remove 'length:'"},
+        {"facets:\n  angle: {beckmann5: false}\n", "'beckmann5: false' chooses nothing"},
+        {"facets:\n  length: {uniform: [0, 16]}\n", "0 < lo <= hi"},
+        {"facets:\n  samples: 1\n", "'samples'"},
+        {"length: {uniform: [1, 16]}\n", "unknown key 'length' in a facets file"},
+        {"facets: 3\n", "'facets' must be a mapping"},
+        {"facets:\n  angle: {gausian_deg: 20}\n", "did you mean 'gaussian_deg'"},
+        {"facets:\n  length: {discrete: {values: [1, 2], weights: [1, -1]}}\n",
+         "the weight of value 2 is -1"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sp_test_write("cli_bad.yaml", cases[i].text);
+        CHECK(SP_TEST_RUN("facets cli_bad.yaml", "cli_bad.log") == 1);
+        char *out = sp_test_slurp("cli_bad.log");
+        CHECK_MSG(out && strstr(out, cases[i].want) && strstr(out, "cli_bad.yaml:"),
+                  "case %zu: '%s' lacks '%s'", i, out ? out : "", cases[i].want);
+        free(out);
+    }
+    CHECK(SP_TEST_RUN("facets", "cli_bad.log") == 2);
+    CHECK(SP_TEST_RUN("facets a.yaml b.yaml", "cli_bad.log") == 2);
+    CHECK(SP_TEST_RUN("facets cli_bad.yaml --samples 1", "cli_bad.log") == 2);
+    CHECK(SP_TEST_RUN("facets no_such_file.yaml", "cli_bad.log") == 1);
+    CHECK(SP_TEST_RUN("facets --help", "cli_bad.log") == 0);
+}
+
 int main(void)
 {
     RUN(cli_fringe_renders_hand_written_facets);
+    RUN(facets_verb_on_every_example);
+    RUN(facets_file_errors);
     return sp_test_summary();
 }
