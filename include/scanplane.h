@@ -126,7 +126,8 @@ sp_status sp_limits_set(sp_context *ctx, sp_limits *l, const char *key, const ch
 /* The value in force for one field (its default when the field is <= 0). */
 double sp_limit(const sp_limits *l, const double *field);
 
-struct sp_guard; /* a kept worker process (src/core/guard.c) */
+struct sp_guard;  /* a kept worker process (src/core/guard.c)         */
+struct sp_commit; /* an open group of outputs (scanplane/encode.h)   */
 
 /*
  * The context: options and the last error.  No global mutable state exists;
@@ -144,6 +145,8 @@ struct sp_context {
                                  sp_context_init)                       */
     struct sp_guard *guard;   /* NULL: each guarded call forks its own
                                  worker; else a kept one (sp_guard_keep) */
+    struct sp_commit *commit; /* NULL, or the commit group that outputs
+                                 join (sp_commit_begin)                 */
 };
 
 void sp_context_init(sp_context *ctx);

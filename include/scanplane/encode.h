@@ -4,9 +4,9 @@
  * float32; each records the display parameters that made it.  And back:
  * any of those files -> a frame plus its display, for the viewer.
  *
- * Every writer is atomic: it writes "<path>.tmp.XXXXXX" and renames it over
- * <path> only when complete, so a failed run never leaves a file that looks
- * finished.
+ * Every writer is atomic: it writes an unnamed temporary file and names it
+ * <path> only when complete, so a failed or killed run never leaves a file
+ * that looks finished (sp_atomic_open below).
  */
 #ifndef SCANPLANE_ENCODE_H
 #define SCANPLANE_ENCODE_H
@@ -29,10 +29,25 @@ void sp_encode_opts_default(sp_encode_opts *o);
  * format chosen by extension (.npy, .png, .raw), plus the sidecar
  * <stem>.json (stem = path without its extension) holding the display and
  * the encoding of each file written with that stem (see README "Fringe
- * files").  All-or-nothing per file.
+ * files").  All or nothing: the data files and sidecars appear together or
+ * not at all (one commit group, inside the caller's when one is open).
  */
 sp_status sp_encode_write(sp_context *ctx, const sp_display *d,
                           const float *frame, const sp_encode_opts *o,
+                          const char *const *paths, int n);
+
+/*
+ * Every check sp_encode_write makes before writing, without the frame: known
+ * extensions, writable folders, no output (or its sidecar) that is a
+ * folder, the options, and the PNG size limit (SP_PNG_MAX_SIDE columns and
+ * rows).  Call it before computing the frame, so that a bad output is
+ * refused before any work.
+ */
+#define SP_PNG_MAX_SIDE (1 << 24)
+/* One output path, before any work: a file name (not a folder, not too
+ * long) in a folder that exists and takes files. */
+sp_status sp_output_check(sp_context *ctx, const char *path);
+sp_status sp_encode_check(sp_context *ctx, const sp_display *d, const sp_encode_opts *o,
                           const char *const *paths, int n);
 
 /*
@@ -86,15 +101,41 @@ sp_status sp_png_write_gray(sp_context *ctx, const char *path,
 sp_status sp_png_write_rgb(sp_context *ctx, const char *path,
                            const unsigned char *rgb, int rows, int cols);
 
-/* Atomic file writing: open "<path>.tmp.XXXXXX" for writing... */
+/*
+ * Atomic file writing (docs/robustness.md "Outputs"): open an unnamed
+ * temporary file in path's folder (O_TMPFILE; where the file system has
+ * none, "<path>.tmp.<pid>.XXXXXX"), so that a killed run leaves nothing...
+ */
 typedef struct sp_atomic_file {
     FILE *f;
-    char tmp[4096];
+    char tmp[4096];  /* the temporary's name, "" while it has none */
     char path[4096];
+    int fd;          /* f's descriptor                             */
+    int unnamed;     /* 1 while the file has no name (O_TMPFILE)   */
 } sp_atomic_file;
 sp_status sp_atomic_open(sp_context *ctx, sp_atomic_file *a, const char *path);
-/* ...then fclose + rename over path (commit != 0) or remove the temp file. */
+/* ...then (commit != 0) fflush + fsync, name it and rename it over path,
+ * fsync the folder; or (commit == 0) drop it.  Inside a commit group
+ * (below) a committed file is only handed to the group. */
 sp_status sp_atomic_close(sp_context *ctx, sp_atomic_file *a, int commit);
+
+/*
+ * Commit groups: every file committed through the atomic writer between
+ * sp_commit_begin(ctx) and sp_commit_end(ctx, ok) appears at the end, all
+ * together, when ok and nothing in the group failed; otherwise none
+ * appears.  Groups nest: only the outermost end publishes, and an inner
+ * end with ok == 0 drops only the files of that inner level (an optional
+ * part, like a picture that could not be made, fails alone; a caller that
+ * passes the failure on ends its own level with ok == 0).  Use one for
+ * every result made of several files (a fringe and its sidecar, a
+ * frame's outputs, a sweep).  Typical use:
+ *     sp_commit_begin(ctx);
+ *     s = write_a(...); if (!s) s = write_b(...);
+ *     sp_status c = sp_commit_end(ctx, s == SP_OK);
+ *     return s ? s : c;
+ */
+sp_status sp_commit_begin(sp_context *ctx);
+sp_status sp_commit_end(sp_context *ctx, int ok);
 
 SP_END_DECLS
 #endif

@@ -138,6 +138,38 @@ static int parse_args(sp_cli_common *c, int argc, char **argv, const char **dir)
     return -1;
 }
 
+/* The scene's point file, written (into the open commit group) and read
+ * back from the same bytes: the demo exercises the writer and the reader. */
+static sp_status write_and_read_points(sp_context *ctx, const sp_display *d, const char *pts,
+                                       sp_pointset *ps)
+{
+    memset(ps, 0, sizeof *ps);
+    sp_pointset scene;
+    sp_status s = build_scene(d, &scene);
+    if (s)
+        return sp_fail(ctx, s, "demo: out of memory building the scene");
+    s = sp_hiro_write(ctx, pts, &scene, 0);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *m = s ? NULL : open_memstream(&text, &len);
+    if (!s && !m)
+        s = sp_fail(ctx, SP_ERR_NOMEM, "demo: out of memory");
+    if (m) {
+        s = sp_hiro_write_stream(ctx, m, pts, &scene, 0);
+        fclose(m);
+    }
+    sp_pointset_free(&scene);
+    FILE *in = s ? NULL : fmemopen(text, len, "rb");
+    if (!s && !in)
+        s = sp_fail(ctx, SP_ERR_NOMEM, "demo: out of memory");
+    if (in) {
+        s = sp_hiro_read_stream(ctx, in, pts, ps);
+        fclose(in);
+    }
+    free(text);
+    return s;
+}
+
 static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
 {
     char pts[4096], npy[4096], png[4096], raw[4096], side[4096], view[4096];
@@ -154,24 +186,17 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output folder", dir);
         return sp_cli_error(ctx);
     }
-    sp_pointset scene, ps;
-    sp_status s = build_scene(d, &scene);
-    if (s)
-        sp_fail(ctx, s, "demo: out of memory building the scene");
-    if (!s)
-        s = sp_hiro_write(ctx, pts, &scene, 0);
-    sp_pointset_free(&scene);
-    if (s)
+    /* the whole result appears together, or nothing */
+    if (sp_commit_begin(ctx))
         return sp_cli_error(ctx);
-    /* Computed from the file just written: the demo exercises the reader. */
-    if (sp_hiro_read(ctx, pts, &ps))
-        return sp_cli_error(ctx);
+    sp_pointset ps;
+    sp_status s = write_and_read_points(ctx, d, pts, &ps);
     size_t count = (size_t)d->scanplanes * (size_t)d->samples;
-    float *frame = malloc(count * sizeof *frame);
+    float *frame = s ? NULL : malloc(count * sizeof *frame);
     const char *outs[] = {npy, png, raw};
     sp_encode_opts o;
     sp_encode_opts_default(&o);
-    if (!frame)
+    if (!s && !frame)
         s = sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d frame", d->scanplanes,
                     d->samples);
     if (!s)
@@ -179,17 +204,22 @@ static int run_demo(sp_context *ctx, const sp_display *d, const char *dir)
     if (!s)
         s = sp_encode_write(ctx, d, frame, &o, outs, 3);
     int have_view = 0;
-    if (!s) {
+    if (!s && !sp_commit_begin(ctx)) {
         /* The fringe outputs are complete; a display the viewer cannot
-         * handle (too large a view table, say) only loses the picture. */
+         * handle (too large a view table, say) only loses the picture
+         * (its own level of the group). */
         have_view = write_view(ctx, d, frame, view) == SP_OK;
         if (!have_view)
             sp_warn(ctx, "%s not written: %s", view, ctx->error);
         ctx->error[0] = '\0';
+        sp_commit_end(ctx, have_view);
     }
+    sp_status c = sp_commit_end(ctx, s == SP_OK);
+    s = s ? s : c;
     free(frame);
-    size_t npoints = sp_pointset_count(&ps);
-    sp_pointset_free(&ps);
+    size_t npoints = s ? 0 : sp_pointset_count(&ps);
+    if (ps.lines)
+        sp_pointset_free(&ps);
     if (s)
         return sp_cli_error(ctx);
     printf("scanplane demo: %zu points on %d scanplanes x %d samples\n", npoints,

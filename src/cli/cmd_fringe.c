@@ -137,6 +137,9 @@ int sp_cmd_fringe(int argc, char **argv)
     if (sp_cli_common_finish(&a.common))
         return 1;
     sp_context *ctx = &a.common.ctx;
+    /* every output is checked before any work */
+    if (sp_encode_check(ctx, &a.common.display, &a.enc, a.outputs, a.noutputs))
+        return sp_cli_error(ctx);
     sp_pointset ps;
     sp_hiro_origin origin;
     if (sp_hiro_read_origin(ctx, a.points, &ps, &origin))

@@ -70,6 +70,8 @@ int sp_cmd_occlude(int argc, char **argv)
         return sp_cli_usage(argv[0], "an output file is needed (-o POINTS.hiro)");
     sp_context *ctx = &c.ctx;
     sp_scene sc;
+    if (sp_output_check(ctx, out)) /* before any work */
+        return sp_cli_error(ctx);
     if (sp_occ_cli_load_scene(ctx, scene, &sc))
         return sp_cli_error(ctx);
     c.display = sc.display;

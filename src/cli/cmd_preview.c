@@ -158,6 +158,8 @@ int sp_cmd_preview(int argc, char **argv)
                             a.output);
     sp_context *ctx = &c.ctx;
     sp_scene sc;
+    if (sp_output_check(ctx, a.output)) /* before any work */
+        return sp_cli_error(ctx);
     sp_status s = a.scene ? sp_scene_load(ctx, a.scene, &sc) : sp_scene_default(ctx, &sc);
     if (s)
         return sp_cli_error(ctx);

@@ -51,6 +51,8 @@ static double mean_depth(const sp_pointset *ps)
     return n ? s / (double)n : 0.0;
 }
 
+/* The fringe files of one frame; with fr == NULL only the checks that
+ * writing them would make (run before any work). */
 static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float *fr,
                                const char *stem, const char *formats)
 {
@@ -71,7 +73,7 @@ static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float
         return SP_OK;
     sp_encode_opts eo;
     sp_encode_opts_default(&eo);
-    return sp_encode_write(ctx, d, fr, &eo, pp, n);
+    return fr ? sp_encode_write(ctx, d, fr, &eo, pp, n) : sp_encode_check(ctx, d, &eo, pp, n);
 }
 
 static sp_status write_view_sweep(sp_context *ctx, const sp_display *d, const float *fr,
@@ -113,7 +115,11 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     sp_pointset ps;
     sp_occlude_stats st;
     memset(&st, 0, sizeof st);
-    sp_status s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
+    /* a frame's files appear together or not at all */
+    sp_status s = sp_commit_begin(ctx);
+    if (s)
+        return s;
+    s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
     if (!s) {
         snprintf(path, sizeof path, "%s.hiro", stem);
         s = sp_hiro_write(ctx, path, &ps, 0);
@@ -132,6 +138,8 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
         sp_cli_frame_path(path, sizeof path, base, f);
         s = write_view_sweep(ctx, d, fr, mean_depth(&ps), ra->view_count, path);
     }
+    sp_status c = sp_commit_end(ctx, s == SP_OK);
+    s = s ? s : c;
     if (!s && !ctx->quiet) {
         fprintf(stderr, "frame %d of %d (frame_%04d): ", ra->nth, ra->count, f);
         sp_occ_cli_print_stats(stderr, &st, d->scanplanes);
@@ -224,6 +232,13 @@ int sp_cmd_render(int argc, char **argv)
         return sp_cli_error(ctx);
     }
     const sp_display *d = &c.display;
+    char stem0[4096], base0[4096];
+    snprintf(base0, sizeof base0, "%s/frame", ra.outdir);
+    sp_cli_frame_path(stem0, sizeof stem0, base0, f0);
+    if (write_fringes(ctx, d, NULL, stem0, ra.formats)) { /* outputs checked before work */
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
     if (ra.view && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
         sp_warn(ctx, "render: the display uses nyquist: seed (both sidebands): the twin image "
                 "overlaps the virtual image in every view; the default display (preset mark1) "

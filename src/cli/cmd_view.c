@@ -310,6 +310,31 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     return rc;
 }
 
+/* The outputs, before any work: each -o (and its sidecar), and for a
+ * sweep its GIF and first frame, are files in folders that take them. */
+static int check_outputs(sp_context *ctx, const view_args *v)
+{
+    char stem[4000], path[4096];
+    output_stem(v, stem, sizeof stem);
+    for (int k = 0; k < v->nout; k++) {
+        const char *dot = strrchr(v->out[k], '.');
+        snprintf(path, sizeof path, "%.*s.json", (int)(dot ? dot - v->out[k] : 0), v->out[k]);
+        if (sp_output_check(ctx, v->out[k]) || sp_output_check(ctx, path))
+            return -1;
+    }
+    if (!v->nout && sp_output_check(ctx, "view.png"))
+        return -1;
+    if (v->sweep || v->fn) {
+        snprintf(path, sizeof path, "%s.gif", stem);
+        if (sp_output_check(ctx, path))
+            return -1;
+        snprintf(path, sizeof path, "%s_000.png", stem);
+        if (sp_output_check(ctx, path))
+            return -1;
+    }
+    return 0;
+}
+
 int sp_cmd_view(int argc, char **argv)
 {
     sp_cli_common c;
@@ -323,6 +348,8 @@ int sp_cmd_view(int argc, char **argv)
         return r;
     if (!(v.gamma > 0))
         v.gamma = v.linear ? 1.0 : SP_VIEW_GAMMA_AUTO;
+    if (check_outputs(&c.ctx, &v))
+        return sp_cli_error(&c.ctx);
     float *frame = NULL;
     int rows, cols;
     if (sp_fringe_read(&c.ctx, v.fringe, &frame, &rows, &cols, &c.display))
@@ -344,7 +371,14 @@ int sp_cmd_view(int argc, char **argv)
         sp_warn(&c.ctx, "view: --virtual-only on a fringe made with nyquist: seed: the twin "
                         "shares the virtual image's band, and eyes at sin a < sin theta "
                         "see nothing");
+    /* every image, sidecar and sweep frame appears together, or none */
+    if (sp_commit_begin(&c.ctx)) {
+        free(frame);
+        return sp_cli_error(&c.ctx);
+    }
     r = v.sweep || v.fn ? run_sweep(&c, &v, frame) : run_single(&c, &v, frame);
+    if (sp_commit_end(&c.ctx, r == 0) && r == 0)
+        r = sp_cli_error(&c.ctx);
     free(frame);
     return r;
 }

@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 void sp_encode_opts_default(sp_encode_opts *o)
@@ -424,20 +425,42 @@ static sp_status check_outputs(sp_context *ctx, const char *const *paths, int n)
                            paths[i] ? paths[i] : "(null)");
         if (sidecar_path(paths[i], side, sizeof side))
             return sp_fail(ctx, SP_ERR_INVALID, "%s: path too long", paths[i]);
-        /* Every folder must take files before the first is written: a later
-         * failure would leave earlier outputs without their sidecar. */
-        char dir[4096];
-        size_t dl = (size_t)(base_name(paths[i]) - paths[i]);
-        snprintf(dir, sizeof dir, "%.*s", (int)dl, paths[i]);
-        if (access(dl ? dir : ".", W_OK | X_OK) != 0)
-            return sp_fail(ctx, SP_ERR_IO, "%s: cannot write into the folder '%s': %s",
-                           paths[i], dl ? dir : ".", strerror(errno));
+        /* Every folder must take files before the first is written. */
+        sp_status s = sp_output_check(ctx, paths[i]);
+        if (!s)
+            s = sp_output_check(ctx, side);
+        if (s)
+            return s;
     }
     return SP_OK;
 }
 
-sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *frame,
-                          const sp_encode_opts *o, const char *const *paths, int n)
+sp_status sp_output_check(sp_context *ctx, const char *path)
+{
+    if (!path || !*path)
+        return sp_fail(ctx, SP_ERR_INVALID, "empty output path");
+    if (strlen(path) + 32 >= 4096)
+        return sp_fail(ctx, SP_ERR_INVALID, "%.64s...: output path too long", path);
+    const char *b = base_name(path);
+    if (!*b || !strcmp(b, ".") || !strcmp(b, ".."))
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: not a file name", path);
+    char dir[4096];
+    size_t dl = (size_t)(b - path);
+    snprintf(dir, sizeof dir, "%.*s", (int)dl, path);
+    struct stat st;
+    if (stat(dl ? dir : ".", &st) != 0 || !S_ISDIR(st.st_mode))
+        return sp_fail(ctx, SP_ERR_IO, "%s: the folder '%s' does not exist", path,
+                       dl ? dir : ".");
+    if (access(dl ? dir : ".", W_OK | X_OK) != 0)
+        return sp_fail(ctx, SP_ERR_IO, "%s: cannot write into the folder '%s': %s", path,
+                       dl ? dir : ".", strerror(errno));
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return sp_fail(ctx, SP_ERR_IO, "%s: is a folder, not a file name", path);
+    return SP_OK;
+}
+
+sp_status sp_encode_check(sp_context *ctx, const sp_display *d, const sp_encode_opts *o,
+                          const char *const *paths, int n)
 {
     sp_encode_opts def;
     sp_encode_opts_default(&def);
@@ -448,11 +471,37 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *fra
         return s;
     if (o->png_bits != 8 && o->png_bits != 16)
         return sp_fail(ctx, SP_ERR_INVALID, "PNG bits must be 8 or 16, got %d", o->png_bits);
+    if (!(o->clip_percentile >= 0 && o->clip_percentile < 50))
+        return sp_fail(ctx, SP_ERR_INVALID, "clip percentile must be in [0, 50), got %g",
+                       o->clip_percentile);
     if (!d || d->scanplanes < 1 || d->samples < 1)
         return sp_fail(ctx, SP_ERR_INVALID, "encode: display has no samples");
+    for (int i = 0; i < n; i++)
+        if (kind_of(paths[i]) == ENC_PNG &&
+            (d->samples > SP_PNG_MAX_SIDE || d->scanplanes > SP_PNG_MAX_SIDE))
+            return sp_fail(ctx, SP_ERR_RANGE,
+                           "%s: a PNG holds at most %d columns and rows, but the display has "
+                           "%d samples x %d scanplanes: write .npy or .raw instead",
+                           paths[i], SP_PNG_MAX_SIDE, d->samples, d->scanplanes);
+    return SP_OK;
+}
+
+sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *frame,
+                          const sp_encode_opts *o, const char *const *paths, int n)
+{
+    sp_encode_opts def;
+    sp_encode_opts_default(&def);
+    if (!o)
+        o = &def;
+    sp_status s = sp_encode_check(ctx, d, o, paths, n);
+    if (s)
+        return s;
     size_t count = (size_t)d->scanplanes * (size_t)d->samples;
     double lo, hi;
     if ((s = sp_encode_range(ctx, frame, count, o->clip_percentile, &lo, &hi)))
+        return s;
+    /* the data files and their sidecars: all of them, or none */
+    if ((s = sp_commit_begin(ctx)))
         return s;
     for (int i = 0; i < n && !s; i++) {
         sp_progress(ctx, "encode", (double)i / n);
@@ -478,9 +527,10 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *fra
         if (!seen)
             s = write_sidecar(ctx, d, side, paths, n, o->png_bits, lo, hi);
     }
-    if (!s)
+    sp_status c = sp_commit_end(ctx, s == SP_OK);
+    if (!s && !c)
         sp_progress(ctx, "encode", 1.0);
-    return s;
+    return s ? s : c;
 }
 
 /* ---- reading back ----------------------------------------------------- */

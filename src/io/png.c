@@ -77,6 +77,8 @@ static int png_encode(FILE *f, const png_job *j, unsigned char *row, png_text *t
         return -1;
     }
     png_init_io(png, f);
+    /* libpng's default width limit is 10^6; ours is SP_PNG_MAX_SIDE */
+    png_set_user_limits(png, SP_PNG_MAX_SIDE, SP_PNG_MAX_SIDE);
     /* Fringes are noise-like and compress little: favour speed. */
     png_set_compression_level(png, 1);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
@@ -103,7 +105,7 @@ static int png_encode(FILE *f, const png_job *j, unsigned char *row, png_text *t
 
 static sp_status png_write_job(sp_context *ctx, const char *path, const png_job *j)
 {
-    if (j->rows < 1 || j->cols < 1 || j->cols > (1 << 24) || j->rows > (1 << 24))
+    if (j->rows < 1 || j->cols < 1 || j->cols > SP_PNG_MAX_SIDE || j->rows > SP_PNG_MAX_SIDE)
         return sp_fail(ctx, SP_ERR_INVALID, "%s: PNG size %d x %d out of range", path,
                        j->rows, j->cols);
     if (j->ntext < 0 || (j->ntext > 0 && (!j->keys || !j->values)))
@@ -211,7 +213,7 @@ static int png_decode(FILE *f, sp_png_image *im, unsigned char ***rowsp, char *m
         return -1;
     }
     png_init_io(png, f);
-    png_set_user_limits(png, 1u << 24, 1u << 24);
+    png_set_user_limits(png, SP_PNG_MAX_SIDE, SP_PNG_MAX_SIDE);
     png_read_info(png, info);
     png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
     int bits = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
