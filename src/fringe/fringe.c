@@ -30,6 +30,7 @@ void fr_setup_init(fr_setup *s, const sp_display *d)
                                                          : 0.0;
     s->full = d->intensity == SP_INTENSITY_FULL;
     s->fast_isa = -1;
+    s->fast_kernel = FR_KERNEL_RECURRENCE;
     s->d = d;
 }
 
@@ -139,11 +140,22 @@ static int alloc_into(void **p, size_t bytes)
     return *p != NULL;
 }
 
+/* The fast backend's buffers start on a 64-byte line (FR_ALIGN floats), so
+ * that its W-lane steps, laid on a grid of multiples of W samples, never
+ * split a cache line. */
+static int alloc_aligned_into(void **p, size_t bytes)
+{
+    size_t line = FR_ALIGN * sizeof(float);
+    *p = aligned_alloc(line, (bytes + line - 1) / line * line);
+    return *p != NULL;
+}
+
 sp_status fr_work_init(fr_work *w, int samples, sp_backend backend, int full,
                        int custom, double *lend_dre)
 {
     memset(w, 0, sizeof *w);
     size_t n = samples > 0 ? (size_t)samples : 1;
+    size_t nf = n + FR_PAD; /* fast buffers: see FR_PAD */
     int ok = 1;
     w->samples = samples;
     if (backend == SP_BACKEND_REFERENCE) {
@@ -155,12 +167,12 @@ sp_status fr_work_init(fr_work *w, int samples, sp_backend backend, int full,
         if (full)
             ok &= alloc_into((void **)&w->dim, n * sizeof *w->dim);
     } else {
-        ok &= alloc_into((void **)&w->fre, n * sizeof *w->fre);
+        ok &= alloc_aligned_into((void **)&w->fre, nf * sizeof *w->fre);
         if (full)
-            ok &= alloc_into((void **)&w->fim, n * sizeof *w->fim);
+            ok &= alloc_aligned_into((void **)&w->fim, nf * sizeof *w->fim);
     }
     if (custom)
-        ok &= alloc_into((void **)&w->amp, n * sizeof *w->amp);
+        ok &= alloc_aligned_into((void **)&w->amp, nf * sizeof *w->amp);
     if (!ok) {
         fr_work_free(w);
         return SP_ERR_NOMEM;
@@ -313,9 +325,9 @@ static void accumulate_line(const fr_setup *s, const sp_line *line,
             memset(w->dim, 0, n * sizeof *w->dim);
         fr_accumulate_reference(s, line, w);
     } else {
-        memset(w->fre, 0, n * sizeof *w->fre);
+        memset(w->fre, 0, (n + FR_PAD) * sizeof *w->fre);
         if (s->full)
-            memset(w->fim, 0, n * sizeof *w->fim);
+            memset(w->fim, 0, (n + FR_PAD) * sizeof *w->fim);
         fr_accumulate_fast(s, line, w);
     }
 }
@@ -358,7 +370,7 @@ static sp_status overflow_error(sp_context *ctx, int row, size_t i, double v)
 
 static sp_status line_impl(sp_context *ctx, const sp_display *d,
                            const sp_line *line, sp_backend backend, int isa,
-                           double *out)
+                           int kernel, double *out)
 {
     sp_status st = sp_display_validate(ctx, d);
     if (st)
@@ -371,6 +383,7 @@ static sp_status line_impl(sp_context *ctx, const sp_display *d,
     fr_work w;
     fr_setup_init(&s, d);
     s.fast_isa = isa;
+    s.fast_kernel = kernel;
     /* The reference accumulates Re U straight into out. */
     if (fr_work_init(&w, d->samples, backend, s.full, any_custom(line, 1), out))
         return sp_fail(ctx, SP_ERR_NOMEM, "fringe: no memory for a %d-sample line",
@@ -391,7 +404,7 @@ static sp_status line_impl(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
                          const sp_line *line, sp_backend backend, double *out)
 {
-    return line_impl(ctx, d, line, backend, -1, out);
+    return line_impl(ctx, d, line, backend, -1, FR_KERNEL_RECURRENCE, out);
 }
 
 sp_status fr_fringe_line_isa(sp_context *ctx, const sp_display *d,
@@ -400,7 +413,17 @@ sp_status fr_fringe_line_isa(sp_context *ctx, const sp_display *d,
     if (!fr_fast_isa_available(isa))
         return sp_fail(ctx, SP_ERR_UNSUPPORTED, "fringe: this CPU does not run %s",
                        fr_fast_isa_name(isa));
-    return line_impl(ctx, d, line, SP_BACKEND_FAST, isa, out);
+    return line_impl(ctx, d, line, SP_BACKEND_FAST, isa, FR_KERNEL_RECURRENCE, out);
+}
+
+sp_status fr_fringe_line_kernel(sp_context *ctx, const sp_display *d,
+                                const sp_line *line, int isa, int kernel,
+                                double *out)
+{
+    if (!fr_fast_isa_available(isa))
+        return sp_fail(ctx, SP_ERR_UNSUPPORTED, "fringe: this CPU does not run %s",
+                       fr_fast_isa_name(isa));
+    return line_impl(ctx, d, line, SP_BACKEND_FAST, isa, kernel, out);
 }
 
 /* ------------------------------------------------------------------ */
@@ -439,14 +462,15 @@ static void frame_row(const fr_setup *s, const sp_pointset *ps, int j,
     }
 }
 
-sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
-                          const sp_pointset *ps, float *frame)
+static sp_status frame_impl(sp_context *ctx, const sp_display *d,
+                            const sp_pointset *ps, int kernel, float *frame)
 {
     sp_status st = check_frame(ctx, d, ps, frame);
     if (st)
         return st;
     fr_setup s;
     fr_setup_init(&s, d);
+    s.fast_kernel = kernel;
     int rows = d->scanplanes, nthreads = sp_context_threads(ctx);
     if (nthreads > rows)
         nthreads = rows;
@@ -484,4 +508,16 @@ sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
     }
     sp_progress(ctx, "fringe", 1.0);
     return SP_OK;
+}
+
+sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
+                          const sp_pointset *ps, float *frame)
+{
+    return frame_impl(ctx, d, ps, FR_KERNEL_RECURRENCE, frame);
+}
+
+sp_status fr_fringe_frame_kernel(sp_context *ctx, const sp_display *d,
+                                 const sp_pointset *ps, int kernel, float *frame)
+{
+    return frame_impl(ctx, d, ps, kernel, frame);
 }

@@ -1,7 +1,13 @@
 /*
- * fringe_fast.c -- the fast backend: the same object sum as fringe_ref.c,
+ * fringe_horner.c -- the fast backend's baseline kernel ("horner", the
+ * fast backend's only kernel until the phase recurrence of fringe_fast.c
+ * replaced it): the same object sum as fringe_ref.c,
  *     U(x_i) += a(x_i) r^alpha exp(i (k r + phi - k x_i sin(theta))),
  * evaluated with a block-polynomial phase and single-precision trigonometry.
+ * It stays (1) as the named baseline that `scanplane bench` times beside the
+ * recurrence in the same process and the tests hold to the reference, and
+ * (2) for points so close to the hologram (|z| below ~0.2 mm) that the
+ * recurrence's blocks would be shorter than two vector steps.
  *
  * Method (why it is accurate).  The phase k r reaches ~1e6 rad, so it cannot
  * be formed in float.  Each visible run of an emitter is cut into blocks of
@@ -22,8 +28,8 @@
  * k C_6 u^6 / |z|^5 for |h| <= u, where C_6 = sup_t |[h^6] sqrt((t+h)^2+1)|
  * = 1/16 (attained at t = 0; computed numerically over t in [-10, 10], the
  * coefficients of larger |t| are smaller).  H is chosen per emitter so that
- * this is <= PHASE_EPS = 1e-6 rad, and at most H_MAX = 128 so that the float
- * half phase stays below ~(pi/2)(H_MAX + 1) ~ 203 rad, where one float ulp is
+ * this is <= PHASE_EPS = 1e-6 rad (fr_emit_init, fringe_fast.c), and at most
+ * FR_H_MAX = 128 so that the float half phase stays below ~(pi/2)(H_MAX + 1) ~ 203 rad, where one float ulp is
  * 1.5e-5 rad: that rounding, not the truncation, dominates the error (a few
  * 1e-6 relative RMS; H_MAX = 64 halves it and costs ~25% speed, 256 doubles
  * it).  The fall-off polynomial's relative error is ~(u/r)^4 < 1e-6.
@@ -37,7 +43,7 @@
  * which hold whatever multiple of pi was removed (the signs cancel), so no
  * quadrant bookkeeping is needed.  cos(h) is the even polynomial to h^8
  * from the same generator (error 4.7e-8).  Measured against the reference: relative RMS error per
- * line at most 6.8e-6 on the random scenes of tests/fringe/test_fringe_fast.c
+ * line at most 6.8e-6 (when it was the only kernel) on the random scenes of tests/fringe/test_fringe_fast.c
  * (docs/fringe.md), inside the 1e-4 requirement.
  *
  * Vector width is chosen at run time: the sample loop and the coefficient
@@ -56,24 +62,13 @@
  * Functions", ch. 11.
  */
 #include "fringe/fringe.h"
-#include "fringe/fringe_internal.h"
+#include "fringe/fringe_fast_internal.h"
 
 #include <math.h>
 
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("fp-contract=fast")
 #endif
-
-/* Run-time dispatch between instruction sets where GCC can build for them. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define FR_X86_DISPATCH 1
-#else
-#define FR_X86_DISPATCH 0
-#endif
-
-enum { H_MAX = 128 };
-static const double PHASE_EPS = 1e-6; /* rad, truncation bound per block */
-static const double C6_SQRT = 0.0625; /* sup |[h^6] sqrt((t+h)^2 + 1)|   */
 
 /* Coefficients of one block, as the float loop uses them. */
 typedef struct fr_coef {
@@ -123,38 +118,11 @@ block_loop(float *restrict re, float *restrict im, const float *restrict amp,
 
 enum { CHUNK = 32 }; /* blocks whose coefficients are computed together */
 
-/* Per-emitter constants of the coefficient loop. */
-typedef struct fr_emit {
-    const sp_emitter *e;
-    double x_lo, x_hi;  /* contribution range                         */
-    double x0, z2;      /* position, z^2                               */
-    double hk, st;      /* k / 2, sin(theta)                           */
-    double half_phi;    /* phi / 2                                     */
-    double pw[6];       /* pitch^n                                     */
-    double alpha;       /* fall-off exponent                           */
-    double w_r, w_sqrt, w_one; /* r^alpha at the centre = w_r / r +
-                           w_sqrt / sqrt(r) + w_one (one of them is 1),
-                           so the coefficient loop has no branch        */
-    double amp0, slope; /* amplitude = amp0 + slope (x - x_lo):
-                           constant (a, 0), linear, custom (1, 0)      */
-    int half;           /* H: block half width, samples               */
-} fr_emit;
-
 /* Coefficients of CHUNK blocks, structure of arrays for the loops. */
 typedef struct fr_chunk {
     float c[6][CHUNK];
     float a[4][CHUNK];
 } fr_chunk;
-
-static int block_half_width(const fr_setup *s, double z)
-{
-    double az = fabs(z);
-    double u = pow(PHASE_EPS * az * az * az * az * az / (s->k * C6_SQRT), 1.0 / 6.0);
-    double h = floor(u / s->pitch);
-    /* h < 1: a point within a few um of the hologram, where even one sample
-     * off-centre breaks the bound; blocks of one sample (m = 0) are exact. */
-    return h < 1 ? 0 : h > H_MAX ? H_MAX : (int)h;
-}
 
 /* Cody-Waite split of pi in float-sized parts: t * PI_1 and t * PI_2 are
  * exact in double for |t| < 2^29 (half phases up to ~1.6e9 rad). */
@@ -264,31 +232,6 @@ FR_DEFINE_KERNELS(v3, __attribute__((target("arch=x86-64-v3"))))
 FR_DEFINE_KERNELS(v4, __attribute__((target("arch=x86-64-v4"))))
 #endif
 
-static const char *const ISA_NAMES[3] = {
-    "x86-64 baseline (SSE2)", "x86-64-v3 (AVX2+FMA)", "x86-64-v4 (AVX-512)"};
-
-int fr_fast_isa_available(int isa)
-{
-#if FR_X86_DISPATCH
-    __builtin_cpu_init();
-    if (isa == FR_ISA_V4)
-        return __builtin_cpu_supports("x86-64-v4");
-    if (isa == FR_ISA_V3)
-        return __builtin_cpu_supports("x86-64-v3");
-#endif
-    return isa == FR_ISA_BASE;
-}
-
-/* The widest build this CPU runs, or the forced one. */
-static int pick_isa(int forced)
-{
-    if (forced >= FR_ISA_BASE && forced <= FR_ISA_V4 && fr_fast_isa_available(forced))
-        return forced;
-    return fr_fast_isa_available(FR_ISA_V4)   ? FR_ISA_V4
-           : fr_fast_isa_available(FR_ISA_V3) ? FR_ISA_V3
-                                              : FR_ISA_BASE;
-}
-
 static const fr_kernels *kernels_for(int isa)
 {
 #if FR_X86_DISPATCH
@@ -324,9 +267,10 @@ static void run_block(const fr_setup *s, const fr_kernels *kt, const fr_chunk *q
         kt->bipolar(re, len, m0, &c);
 }
 
-static void fast_run(const fr_setup *s, const fr_kernels *kt, const fr_emit *em,
-                     int i0, int n, fr_work *w)
+void fr_horner_run(const fr_setup *s, int isa, const fr_emit *em, int i0, int n,
+                   fr_work *w)
 {
+    const fr_kernels *kt = kernels_for(isa);
     const sp_emitter *e = em->e;
     int custom = e->amp.kind == SP_AMP_CUSTOM;
     /* Even widths (256 at most) keep the vector loop free of remainders;
@@ -356,56 +300,3 @@ static void fast_run(const fr_setup *s, const fr_kernels *kt, const fr_emit *em,
     }
 }
 
-static void emitter_constants(const fr_setup *s, const fr_runs *it, fr_emit *em)
-{
-    const sp_emitter *e = it->e;
-    em->e = e;
-    em->x_lo = it->x_lo;
-    em->x_hi = it->x_hi;
-    em->x0 = e->x;
-    em->z2 = e->z * e->z;
-    em->hk = 0.5 * s->k;
-    em->st = s->sin_theta;
-    em->half_phi = 0.5 * e->phase;
-    em->pw[0] = 1.0;
-    for (int n = 1; n < 6; n++)
-        em->pw[n] = em->pw[n - 1] * s->pitch;
-    em->alpha = s->alpha;
-    em->w_r = s->alpha == -1.0;
-    em->w_sqrt = s->alpha == -0.5;
-    em->w_one = s->alpha == 0.0;
-    em->amp0 = e->amp.kind == SP_AMP_CUSTOM ? 1.0 : e->amplitude;
-    em->slope = e->amp.kind == SP_AMP_LINEAR && it->x_hi > it->x_lo
-                    ? (e->amp.a_end - e->amplitude) / (it->x_hi - it->x_lo)
-                    : 0.0;
-    em->half = block_half_width(s, e->z);
-}
-
-void fr_accumulate_fast(const fr_setup *s, const sp_line *line, fr_work *w)
-{
-    const fr_kernels *kt = kernels_for(pick_isa(s->fast_isa));
-    for (int j = 0; j < line->count; j++) {
-        fr_emit em;
-        fr_runs it;
-        int i0, n;
-        if (!fr_runs_begin(&it, s, &line->pts[j]))
-            continue;
-        emitter_constants(s, &it, &em);
-        while (fr_runs_next(&it, &i0, &n))
-            fast_run(s, kt, &em, i0, n, w);
-    }
-}
-
-const char *fr_fast_isa_name(int isa)
-{
-    return isa >= FR_ISA_BASE && isa <= FR_ISA_V4 ? ISA_NAMES[isa] : "unknown";
-}
-
-const char *sp_fringe_fast_isa(void)
-{
-#if FR_X86_DISPATCH
-    return ISA_NAMES[pick_isa(-1)];
-#else
-    return "portable C (no run-time dispatch on this platform)";
-#endif
-}

@@ -23,6 +23,7 @@ typedef struct fr_setup {
     int full;          /* nonzero: the imaginary part is needed too  */
     int fast_isa;      /* fast backend build: -1 = widest the CPU runs,
                           else an FR_ISA_* (tests force each one)     */
+    int fast_kernel;   /* FR_KERNEL_*: the fast backend's formulation   */
     const sp_display *d;
 } fr_setup;
 
@@ -55,6 +56,11 @@ int fr_runs_next(fr_runs *it, int *i0, int *n);
 /* Linear amplitude at x (SP_AMP_LINEAR): e->amplitude at x_lo, a_end at x_hi. */
 double fr_linear_amplitude(const sp_emitter *e, double x_lo, double x_hi,
                            double x);
+
+/* The fast backend's line buffers (fre, fim, amp) start on a 64-byte line
+ * (FR_ALIGN floats) and carry FR_PAD floats past the last sample: the
+ * recurrence kernel's masked lanes touch them. */
+enum { FR_ALIGN = 16, FR_PAD = 32 };
 
 /*
  * Per-thread scratch for one line.  Only what the backend, intensity mode
@@ -90,9 +96,24 @@ void fr_accumulate_fast(const fr_setup *s, const sp_line *line, fr_work *w);
 enum { FR_ISA_BASE = 0, FR_ISA_V3 = 1, FR_ISA_V4 = 2 };
 int fr_fast_isa_available(int isa);    /* 1 when this CPU runs it       */
 const char *fr_fast_isa_name(int isa); /* static string                 */
+
+/* The fast backend's formulations: the phase recurrence (default,
+ * fringe_fast.c) and the previous block-polynomial kernel kept as the named
+ * baseline (fringe_horner.c). */
+enum { FR_KERNEL_RECURRENCE = 0, FR_KERNEL_HORNER = 1 };
+const char *fr_fast_kernel_name(int kernel); /* static string           */
+
 /* sp_fringe_line with the fast backend forced to build `isa` (for tests and
  * the benchmark); SP_ERR_UNSUPPORTED when this CPU does not run it. */
 sp_status fr_fringe_line_isa(sp_context *ctx, const sp_display *d,
                              const sp_line *line, int isa, double *out);
+/* The same with the formulation forced too (kernel: FR_KERNEL_*). */
+sp_status fr_fringe_line_kernel(sp_context *ctx, const sp_display *d,
+                                const sp_line *line, int isa, int kernel,
+                                double *out);
+/* sp_fringe_frame with the fast backend's formulation forced (the
+ * benchmark's "before"); ctx->backend must be SP_BACKEND_FAST. */
+sp_status fr_fringe_frame_kernel(sp_context *ctx, const sp_display *d,
+                                 const sp_pointset *ps, int kernel, float *frame);
 
 #endif
