@@ -6,7 +6,7 @@
  * which evaluated the block polynomials by Horner per sample, stays as the
  * named baseline "horner" (fringe_horner.c): the benchmark times it in the
  * same process, the tests hold it to the reference, and the recurrence
- * hands it the points it cannot take (|z| below ~0.2 mm, see below).
+ * hands it the points it cannot take (|z| below ~0.4 mm, see "Limits").
  *
  * Method.  Phases are in turns (1 turn = 2 pi rad).  Each visible run of an
  * emitter is cut into blocks of L <= 2H samples (H: below) around a centre
@@ -20,66 +20,83 @@
  *     only place the ~1e5-turn phase exists);
  *   - the fall-off r^alpha becomes a degree-3 polynomial by J.C.P. Miller's
  *     power recurrence  f_n = sum_{i=1}^n ((alpha+1) i - n) s_i f_{n-i} /
- *     (n s_0), times the linear amplitude when there is one;
+ *     (n s_0), times the linear amplitude when there is one (truncated to
+ *     degree 3 again);
  *   - both polynomials are re-expanded about the block's first sample and
  *     turned into forward differences with the lane stride W (below):
  *         D_n = Delta_W^n Phi(0) = sum_k b_k W^k n! S(k, n)
  *     (b_k: coefficients about the first sample; S: Stirling numbers of the
  *     second kind), and likewise A_n for the amplitude.
- * A block is W lanes (W = 16 for AVX-512, 8 otherwise) by J = ceil(L / W)
- * steps: lane l, step j is sample l + W j of the block.  Each lane's start
- * comes from Newton's formula with a fractional shift,
+ * A block is W lanes (W = 16 for AVX-512, 8 otherwise) by J = L / W steps
+ * (J <= J_MAX = 32; the blocks lie on the grid of multiples of W samples,
+ * so that every step is one aligned vector): lane l, step j is sample
+ * l + W j of the block.  Each lane's start comes from Newton's formula with
+ * a fractional shift,
  *         D_n(l) = sum_{m=0}^{5-n} D_{n+m} binom(l/W, m),
- * in double, and is rounded to a 32-bit integer in units of 2^-32 turn
- * (modulo 2^32, i.e. modulo one turn: every level of a forward-difference
- * table may be reduced modulo 1, because the sum that rebuilds the phase,
- * Phi(l + W j) = sum_n binom(j, n) D_n(l), has integer weights).  Then every
- * step, per lane, in integers, exactly:
- *         P_0 += P_1;  P_1 += P_2;  P_2 += P_3;  P_3 += P_4;  P_4 += P_5
- * and, in float: w = P_0 2^-32 in [-1/2, 1/2) (turns), y = w^2,
- *         cos(2 pi w) = C(y)  (degree 6),  sin(2 pi w) = w S(y)  (degree 6),
- * polynomials interpolated at Chebyshev nodes in y (generator:
+ * in double, rounded to 32-bit integers in units of 2^-32 turn (levels 0-2)
+ * or of 2^-(32+s) turn (levels 3-5, s <= 24 chosen per chunk of blocks so
+ * that level 3 cannot overflow).  Levels 0-2 live modulo 2^32, i.e. modulo
+ * one turn: every level of a forward-difference table may be reduced modulo
+ * 1, because the sum that rebuilds the phase, Phi(l + W j) = sum_n
+ * binom(j, n) D_n(l), has integer weights.  Then every step, per lane, in
+ * integers:
+ *     P_0 += P_1;  P_1 += P_2;  P_2 += round(P_3 / 2^s);
+ *     P_3 += P_4;  P_4 += P_5
+ * (all exact but the rounding shift), and in float: w = P_0 2^-32 in
+ * [-1/2, 1/2) (turns), y = w^2, cos(2 pi w) = C(y), sin(2 pi w) = w S(y)
+ * (degree 5 in y, interpolated at Chebyshev nodes; generator
  * src/fringe/fit_sincos.py), with the amplitude by the same recurrence in
- * float (A_0 += A_1; A_1 += A_2; A_2 += A_3).  No reduction, no Horner, no
- * quadrant logic: per sample 5 integer additions, 1 conversion, 2
- * multiplications, 6 FMAs (cos), 3 float additions and 1 FMA into the line
- * -- 18 vector operations against the baseline's 22 (20 of them on the two
- * FMA pipes), and the integer and addition work runs beside the FMAs.
+ * float (A_0 += A_1; A_1 += A_2; A_2 += A_3).  No reduction, no Horner in
+ * the phase, no quadrant logic.  Per sample, bipolar: 5 integer additions
+ * and 1 shift, 1 conversion, 2 multiplications, 5 FMAs (cos), 3 float
+ * additions and 1 FMA into the line: 18 vector operations, 17 flops, 8 of
+ * them on the FMA pipes -- against the baseline's 22 operations, 38 flops,
+ * 20 on the FMA pipes -- and the integer and addition work runs on the
+ * other pipes beside the FMAs.
  *
  * Why it is accurate: the error of one emitter's term at one sample, as a
- * phase error (rad) or relative amplitude error, is at most the sum of
+ * phase error (rad) or an amplitude error relative to a g(r) (a: the
+ * emitter's largest amplitude), is at most the sum of
  *   (1) truncation of the degree-5 phase: by Lagrange, <= k C_6 u^6 / |z|^5
  *       for |h| <= u, C_6 = sup_t |[h^6] sqrt((t+h)^2+1)| = 1/16 (attained at
- *       t = 0; computed numerically over t in [-10, 10], larger |t| give
+ *       t = 0; computed numerically over t in [-20, 20], larger |t| give
  *       smaller coefficients).  H is chosen per emitter so that this is
- *       <= PHASE_EPS = 1e-6 rad, and H <= FR_H_MAX = 128;
- *   (2) rounding the six integer levels of a lane's start (|error| <= 1/2
- *       unit each): the additions are exact, so after j steps the phase is
- *       off by <= (1/2) sum_{n=0}^{5} binom(j, n) units; J <= 16 (j <= 15)
- *       makes that <= 2472 units = 5.8e-7 turn = 3.6e-6 rad in the worst
- *       case (all six roundings aligned, last step), 4e-7 rad RMS;
+ *       <= PHASE_EPS = 1e-6 rad, with H <= RC_H_MAX = 256;
+ *   (2) rounding: the integer levels of a lane's start (<= 1/2 unit each)
+ *       and the rounding shift (<= 1/2 unit of level 2 per step).  After j
+ *       steps these add up to at most
+ *         (1/2) [1 + j + binom(j,2)] + (1/2) binom(j,3)
+ *           + (1/2) [binom(j,3) + binom(j,4) + binom(j,5)] / 2^s
+ *       units; the last term is kept <= R_MAX = 256 (a chunk whose s is too
+ *       small is planned again with fewer steps), so with j <= 31 the sum is
+ *       <= 248.5 + 2247.5 + 256 = 2752 units = 6.4e-7 turn = 4.0e-6 rad
+ *       (worst case: every rounding the same way; its RMS is ~5e-7 rad);
  *   (3) the double-precision block coefficients and lane starts: < 1e-9 rad;
- *   (4) converting the 32-bit phase to float (24 bits): <= 2^-25 turn =
- *       1.9e-7 rad;
- *   (5) the float polynomials: cos within 1.1e-8 of cos(2 pi w) on
- *       [-1/2, 1/2], sin within 2.3e-9 (fit error), and their float
- *       evaluation <= 5e-7 absolute (measured on a fine grid);
- *   (6) the amplitude: the cubic fall-off's relative error ~(u/r)^4 < 1e-6,
- *       and its float recurrence over <= 16 steps <= 16 * 2^-24 = 1e-6
- *       relative;
- * in all <= 6.5e-6 relative to the emitter's amplitude, worst case.  The
- * line sum is then accumulated in float as before.  Measured against the
- * reference: relative RMS error per line at most [see docs/fringe.md,
- * "Accuracy"] on the random scenes of tests/fringe/test_fringe_fast.c,
- * inside the 1e-4 requirement.
+ *   (4) converting the 32-bit phase to float (24 bits): <= 64 units =
+ *       9.4e-8 rad;
+ *   (5) the float polynomials: C within 8.0e-7 of cos(2 pi w) on [-1/2, 1/2]
+ *       and w S within 2.0e-7 of sin(2 pi w); evaluated in float, within
+ *       1.4e-6 and 7.5e-7 (measured on a 4e5-point grid);
+ *   (6) the amplitude: the cubic fall-off's Taylor remainder, <= (3/8)
+ *       (u/|z|)^4 + ... <= 1.0e-6 for u <= AMP_U |z| = 0.04 |z| (the
+ *       half-width rule enforces it too; exact for falloff none), and its
+ *       float recurrence, <= 31 * 2^-24 + (a smaller term) <= 2.2e-6;
+ * in all <= 4.0e-6 + 1.1e-6 (phase) + 1.4e-6 (cos) + 3.2e-6 (amplitude) =
+ * 9.7e-6 < 1e-5 of a g(r) per emitter and sample, worst case, which
+ * tests/fringe/test_fringe_kernel.c checks sample by sample.  The line sum
+ * is accumulated in float, as before.  Measured against the reference:
+ * relative RMS error per line about 1e-6 (docs/fringe.md, "Accuracy"),
+ * against the baseline's ~6e-6; the requirement is 1e-4.
  *
  * Limits.  A block needs J >= J_MIN = 2 steps (2W samples) within the
- * truncation bound, i.e. 2H >= 2W: points with smaller H (|z| below ~0.2 mm
- * for W = 16) go to the baseline kernel, which handles any H (H = 0: single
- * samples, exact).  The partial last step of a run's last block is masked
- * by a zero amplitude (the line buffers carry FR_PAD floats of padding for
- * it).  Lane phases use two's-complement conversion of uint32_t to int32_t,
- * which GCC and clang define as reduction modulo 2^32.
+ * bounds (1) and (6), i.e. H >= W: points with smaller H (|z| below ~0.4 mm
+ * for W = 16, ~0.2 mm for W = 8) go to the baseline kernel, which handles
+ * any H (H = 0: single samples, exact).  Lanes of the first and last step
+ * of a run that lie outside it are masked by a zero amplitude (the line
+ * buffers carry FR_PAD floats of padding and start 64-byte aligned).  The
+ * integer levels use uint32_t arithmetic (defined modulo 2^32) and read P_0
+ * and P_3 as int32_t, the conversion and arithmetic shift that GCC and
+ * clang define as two's complement.
  *
  * Vector width is chosen at run time: the loops are plain auto-vectorisable
  * C over W-lane arrays, compiled three times with GCC target attributes
@@ -111,10 +128,12 @@
 
 static const double PHASE_EPS = 1e-6; /* rad, truncation bound per block */
 static const double C6_SQRT = 0.0625; /* sup |[h^6] sqrt((t+h)^2 + 1)|   */
+static const double AMP_U = 0.04;     /* block half width / |z| bound     */
 
 enum {
-    J_MAX = 16,  /* steps per block: bounds the rounding error (2)      */
+    J_MAX = 32,  /* steps per block: bounds the rounding error (2)      */
     J_MIN = 2,   /* fewer steps: the baseline kernel is cheaper         */
+    R_MAX = 256, /* units: the most rounding error levels 3-5 may add  */
     CHUNK = 32,  /* blocks whose coefficients are computed together     */
     W_MAX = 16   /* widest lane count                                   */
 };
@@ -123,14 +142,16 @@ enum {
 /* Per-emitter constants, the instruction sets                          */
 /* ------------------------------------------------------------------ */
 
-static int block_half_width(const fr_setup *s, double z)
+/* The largest H with k C_6 (H pitch)^6 / |z|^5 <= PHASE_EPS, at most cap
+ * (0 when not even H = 1 qualifies). */
+static int block_half_width(const fr_setup *s, double z, int cap)
 {
     double az = fabs(z);
     double u = pow(PHASE_EPS * az * az * az * az * az / (s->k * C6_SQRT), 1.0 / 6.0);
     double h = floor(u / s->pitch);
     /* h < 1: a point within a few um of the hologram, where even one sample
      * off-centre breaks the bound; blocks of one sample (m = 0) are exact. */
-    return h < 1 ? 0 : h > FR_H_MAX ? FR_H_MAX : (int)h;
+    return h < 1 ? 0 : h > cap ? cap : (int)h;
 }
 
 void fr_emit_init(const fr_setup *s, const fr_runs *it, fr_emit *em)
@@ -157,7 +178,12 @@ void fr_emit_init(const fr_setup *s, const fr_runs *it, fr_emit *em)
     em->slope = e->amp.kind == SP_AMP_LINEAR && it->x_hi > it->x_lo
                     ? (e->amp.a_end - e->amplitude) / (it->x_hi - it->x_lo)
                     : 0.0;
-    em->half = block_half_width(s, e->z);
+    em->half = block_half_width(s, e->z, FR_H_MAX);
+    /* The recurrence also keeps the cubic fall-off within ~1e-6 relative:
+     * its Taylor remainder is <= (3/8) (u/|z|)^4 + ... for u <= AMP_U |z|. */
+    int h_amp = (int)floor(AMP_U * fabs(e->z) / s->pitch);
+    int h_rc = block_half_width(s, e->z, RC_H_MAX);
+    em->half_rc = h_rc < h_amp ? h_rc : h_amp;
 }
 
 static const char *const ISA_NAMES[3] = {
@@ -200,8 +226,7 @@ const char *sp_fringe_fast_isa(void)
 
 const char *fr_fast_kernel_name(int kernel)
 {
-    return kernel == FR_KERNEL_HORNER ? "horner (baseline: block polynomials by Horner)"
-                                      : "recurrence (integer phase recurrence)";
+    return kernel == FR_KERNEL_HORNER ? "horner (baseline)" : "recurrence";
 }
 
 /* ------------------------------------------------------------------ */
@@ -233,15 +258,14 @@ static const float NEWTON_8F[3][W_MAX] = {LANES16(NB1, 8.0), LANES16(NB2, 8.0),
                                           LANES16(NB3, 8.0)};
 
 /* cos(2 pi w) = COS_P(y), sin(2 pi w) = w SIN_P(y), y = w^2, |w| <= 1/2:
- * degree 6 in y, interpolated at Chebyshev nodes (fit_sincos.py). */
+ * degree 5 in y, interpolated at Chebyshev nodes (fit_sincos.py: within
+ * 8.0e-7 and 3.9e-7 / |w| of the functions). */
 #define COS_P(y)                                                                \
-    (9.999999889e-01f + (y) * (-1.973920447e+01f + (y) * (6.493911593e+01f +    \
-     (y) * (-8.545011343e+01f + (y) * (6.016742979e+01f + (y) * (-2.596688461e+01f + \
-     (y) * 6.527705963e+00f))))))
+    (9.999991998e-01f + (y) * (-1.973897818e+01f + (y) * (6.492858784e+01f +    \
+     (y) * (-8.527084363e+01f + (y) * (5.878694076e+01f + (y) * -2.106542941e+01f)))))
 #define SIN_P(y)                                                                \
-    (6.283185302e+00f + (y) * (-4.134170039e+01f + (y) * (8.160513081e+01f +    \
-     (y) * (-7.670300556e+01f + (y) * (4.202585149e+01f + (y) * (-1.489957844e+01f + \
-     (y) * 3.237780085e+00f))))))
+    (6.283184912e+00f + (y) * (-4.134158830e+01f + (y) * (8.159991362e+01f +    \
+     (y) * (-7.661414030e+01f + (y) * (4.134136539e+01f + (y) * -1.246881862e+01f)))))
 
 /* round(v) modulo 2^32, for |v| < 2^51: adding 1.5 * 2^52 leaves the
  * rounded integer in the low bits of the double (round-to-nearest mode). */
@@ -257,6 +281,7 @@ static inline __attribute__((always_inline)) uint32_t wrap32(double v)
 typedef struct rc_chunk {
     double d[6][CHUNK]; /* phase, units of 2^-32 turn                      */
     double g[4][CHUNK]; /* amplitude (times fall-off)                      */
+    int shift;          /* levels 3-5 are held in units of 2^-(32+shift)   */
 } rc_chunk;
 
 /*
@@ -333,7 +358,7 @@ rc_step(float *restrict re, float *restrict im, const float *restrict amp,
         uint32_t *restrict p1, uint32_t *restrict p2, uint32_t *restrict p3,
         uint32_t *restrict p4, const uint32_t *restrict p5, float *restrict a0,
         float *restrict a1, float *restrict a2, const float *restrict a3,
-        const int full, const int custom, const int masked)
+        const int shift, const int full, const int custom, const int masked)
 {
     for (int l = 0; l < W; l++) {
         float w = (float)(int32_t)p0[l] * 0x1p-32f;
@@ -348,7 +373,7 @@ rc_step(float *restrict re, float *restrict im, const float *restrict amp,
             im[l] += a * (w * SIN_P(y));
         p0[l] += p1[l];
         p1[l] += p2[l];
-        p2[l] += p3[l];
+        p2[l] += (uint32_t)((int32_t)p3[l] >> shift);
         p3[l] += p4[l];
         p4[l] += p5[l];
         a0[l] += a1[l];
@@ -367,6 +392,41 @@ static const float HEAD_MASK[2 * W_MAX] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
  * lanes < head of the first step and lanes >= rem of the last lie outside
  * the run and add nothing.  The lane starts come from block b of q.
  */
+/*
+ * The scale of levels 3-5 for a chunk: the largest shift <= 24 with
+ * |P_3| 2^shift <= 2^30 over every lane and step of its blocks (at most J
+ * steps), so that the signed level never overflows.  0 (plain modular
+ * arithmetic) is always safe.
+ */
+static inline __attribute__((always_inline)) int rc_shift(const rc_chunk *restrict q,
+                                                          int nb, int J)
+{
+    double big = 0;
+    const double cj = 0.5 * J * (J - 1.0);
+    for (int b = 0; b < nb; b++) {
+        double d4 = fabs(q->d[4][b]), d5 = fabs(q->d[5][b]);
+        double bound = fabs(q->d[3][b]) + (J + 1.0) * (d4 + d5) + (cj + 1.0) * d5;
+        big = bound > big ? bound : big;
+    }
+    if (!(big > 0))
+        return 24;
+    int e;
+    frexp(1073741824.0 / big, &e);
+    return e - 1 < 0 ? 0 : e - 1 > 24 ? 24 : e - 1;
+}
+
+/* The phase error (units) that rounding levels 3-5 to 2^-(32+shift) can
+ * cause within J steps: (1/2) sum_{n=3}^{5} binom(J-1, n) / 2^shift. */
+static double rc_top_rounding(int J, int shift)
+{
+    double j = J - 1.0;
+    double b3 = j * (j - 1) * (j - 2) / 6.0, b4 = b3 * (j - 3) / 4.0, b5 = b4 * (j - 4) / 5.0;
+    b3 = b3 > 0 ? b3 : 0;
+    b4 = b4 > 0 ? b4 : 0;
+    b5 = b5 > 0 ? b5 : 0;
+    return 0.5 * (b3 + b4 + b5) / ldexp(1.0, shift);
+}
+
 /* The lane starts of one block (rc_anchor's output, rc_body's input). */
 typedef struct rc_lanes {
     uint32_t p[6][W_MAX]; /* phase levels, units of 2^-32 turn, mod 2^32 */
@@ -382,6 +442,11 @@ rc_anchor(const rc_chunk *restrict q, int b, const int W,
 {
     const double D0 = q->d[0][b], D1 = q->d[1][b], D2 = q->d[2][b],
                  D3 = q->d[3][b], D4 = q->d[4][b], D5 = q->d[5][b];
+    /* Levels 3-5 in units of 2^-(32+shift), level 3 biased by half a unit
+     * of level 2 so that the shift in rc_step rounds to nearest. */
+    const double S = ldexp(1.0, q->shift);
+    const double D3s = S * D3, D4s = S * D4, D5s = S * D5;
+    const uint32_t bias = q->shift ? (uint32_t)1 << (q->shift - 1) : 0;
     const float G0 = (float)q->g[0][b], G1 = (float)q->g[1][b],
                 G2 = (float)q->g[2][b], G3 = (float)q->g[3][b];
     for (int l = 0; l < W; l++) {
@@ -390,9 +455,9 @@ rc_anchor(const rc_chunk *restrict q, int b, const int W,
         out->p[0][l] = wrap32(D0 + n1 * D1 + n2 * D2 + n3 * D3 + n4 * D4 + n5 * D5);
         out->p[1][l] = wrap32(D1 + n1 * D2 + n2 * D3 + n3 * D4 + n4 * D5);
         out->p[2][l] = wrap32(D2 + n1 * D3 + n2 * D4 + n3 * D5);
-        out->p[3][l] = wrap32(D3 + n1 * D4 + n2 * D5);
-        out->p[4][l] = wrap32(D4 + n1 * D5);
-        out->p[5][l] = wrap32(D5);
+        out->p[3][l] = wrap32(D3s + n1 * D4s + n2 * D5s) + bias;
+        out->p[4][l] = wrap32(D4s + n1 * D5s);
+        out->p[5][l] = wrap32(D5s);
         const float m1 = nf[0][l], m2 = nf[1][l], m3 = nf[2][l];
         out->a[0][l] = G0 + m1 * G1 + m2 * G2 + m3 * G3;
         out->a[1][l] = G1 + m1 * G2 + m2 * G3;
@@ -403,8 +468,8 @@ rc_anchor(const rc_chunk *restrict q, int b, const int W,
 
 static inline __attribute__((always_inline)) void
 rc_body(float *restrict re, float *restrict im, const float *restrict amp, int J,
-        int head, int rem, const rc_lanes *restrict st, const int W, const int full,
-        const int custom)
+        int head, int rem, const rc_lanes *restrict st, int shift, const int W,
+        const int full, const int custom)
 {
     uint32_t p0[W_MAX], p1[W_MAX], p2[W_MAX], p3[W_MAX], p4[W_MAX], p5[W_MAX];
     float a0[W_MAX], a1[W_MAX], a2[W_MAX], a3[W_MAX];
@@ -429,7 +494,7 @@ rc_body(float *restrict re, float *restrict im, const float *restrict amp, int J
     }
 #define RC_STEP(j, MASK, MASKED)                                                \
     rc_step(re + (j) * W, full ? im + (j) * W : NULL, custom ? amp + (j) * W : NULL, \
-            MASK, W, p0, p1, p2, p3, p4, p5, a0, a1, a2, a3, full, custom, MASKED)
+            MASK, W, p0, p1, p2, p3, p4, p5, a0, a1, a2, a3, shift, full, custom, MASKED)
     RC_STEP(0, k0, 1);
     for (int j = 1; j < J - 1; j++)
         RC_STEP(j, NULL, 0);
@@ -456,17 +521,25 @@ rc_run(const fr_setup *s, const fr_emit *em, int i0, int n, int jmax, fr_work *w
     double xc[CHUNK], ms[CHUNK];
     int gs[CHUNK], steps[CHUNK];
     for (int g = A; g < i1;) {
-        int nb = 0;
-        for (; nb < CHUNK && g < i1; nb++) {
-            int J = (i1 - g + W - 1) / W;
-            steps[nb] = J < jmax ? J : jmax;
-            gs[nb] = g;
-            /* Centred on the block's full extent: |m| <= J W / 2 <= H. */
-            xc[nb] = fr_sample_x(s, g + steps[nb] * W / 2);
-            ms[nb] = -(double)(steps[nb] * W / 2);
-            g += steps[nb] * W;
+        int nb, jm = jmax, next;
+        for (;;) { /* plan a chunk; fewer steps if levels 3-5 round too coarsely */
+            next = g;
+            for (nb = 0; nb < CHUNK && next < i1; nb++) {
+                int J = (i1 - next + W - 1) / W;
+                steps[nb] = J < jm ? J : jm;
+                gs[nb] = next;
+                /* Centred on the block's full extent: |m| <= J W / 2 <= H. */
+                xc[nb] = fr_sample_x(s, next + steps[nb] * W / 2);
+                ms[nb] = -(double)(steps[nb] * W / 2);
+                next += steps[nb] * W;
+            }
+            rc_coefficients(em, nb, xc, ms, (double)W, &q);
+            q.shift = rc_shift(&q, nb, jm);
+            if (jm <= J_MIN || rc_top_rounding(jm, q.shift) <= R_MAX)
+                break;
+            jm /= 2;
         }
-        rc_coefficients(em, nb, xc, ms, (double)W, &q);
+        g = next;
         for (int b = 0; b < nb; b++)
             rc_anchor(&q, b, W, nt, nf, &st[b]);
         for (int b = 0; b < nb; b++) {
@@ -474,8 +547,8 @@ rc_run(const fr_setup *s, const fr_emit *em, int i0, int n, int jmax, fr_work *w
             int head = at < i0 ? i0 - at : 0;
             int last = at + (J - 1) * W, rem = i1 - last < W ? i1 - last : W;
             rc_body(w->fre + at, full ? w->fim + at : NULL,
-                    custom ? w->amp + (at - A) : NULL, J, head, rem, &st[b], W, full,
-                    custom);
+                    custom ? w->amp + (at - A) : NULL, J, head, rem, &st[b], q.shift, W,
+                    full, custom);
         }
     }
 }
@@ -530,7 +603,7 @@ static const rc_kernels *rc_kernels_for(int isa)
 /* Steps per block the truncation bound allows (0: use the baseline). */
 static int rc_steps(const fr_emit *em, int W)
 {
-    int j = 2 * em->half / W;
+    int j = 2 * em->half_rc / W;
     return j < J_MIN ? 0 : j > J_MAX ? J_MAX : j;
 }
 

@@ -23,8 +23,9 @@
 #define FR_X86_DISPATCH 0
 #endif
 
-/* Longest block: 2 * FR_H_MAX samples (offsets |m| <= FR_H_MAX). */
-enum { FR_H_MAX = 128 };
+/* Longest block of the baseline kernel: 2 * FR_H_MAX samples (offsets
+ * |m| <= FR_H_MAX); of the recurrence: 2 * RC_H_MAX. */
+enum { FR_H_MAX = 128, RC_H_MAX = 256 };
 
 /* Per-emitter constants of both kernels' coefficient loops. */
 typedef struct fr_emit {
@@ -44,7 +45,9 @@ typedef struct fr_emit {
     double amp0, slope; /* amplitude = amp0 + slope (x - x_lo):
                            constant (a, 0), linear, custom (1, 0)      */
     int half;           /* H: the block half width (samples) that keeps
-                           the degree-5 phase within PHASE_EPS          */
+                           the degree-5 phase within PHASE_EPS, at most
+                           FR_H_MAX (baseline kernel)                   */
+    int half_rc;        /* the same, at most RC_H_MAX (recurrence)      */
 } fr_emit;
 
 void fr_emit_init(const fr_setup *s, const fr_runs *it, fr_emit *em);
