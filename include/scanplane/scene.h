@@ -13,9 +13,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_vec3 {
     double x, y, z;
@@ -55,7 +53,9 @@ typedef enum sp_representation {
     SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)     */
     SP_REPR_DENSE,         /* later: dense points along face segments */
     SP_REPR_ANISOTROPIC,   /* later                                   */
-    SP_REPR_MICROFACET     /* later                                   */
+    SP_REPR_MICROFACET,    /* later                                   */
+    SP_REPR_POINTS         /* each vertex of the model a point source
+                              (point clouds; docs/scene.md)            */
 } sp_representation;
 
 typedef enum sp_light_kind {
@@ -94,6 +94,16 @@ typedef struct sp_object {
                                placement, frame times each               */
     sp_material material;
     sp_representation representation;
+    /* What the scene file said about the model (docs/scene.md, "Models
+     * that fit"); `up:` and `fit:` are already applied to `model`.        */
+    char source[256];       /* the model as written: a file path as given,
+                               or "shape NAME"                            */
+    char up[4];             /* the model's up axis as given ("y" default) */
+    double fit_scale;       /* the uniform scale `fit:` applied (1: none) */
+    double *point_amp;      /* SP_REPR_POINTS: amplitude factor per vertex
+                               of `model`, in [0, 1], from the file's
+                               intensity or colour channel; NULL: 1 for
+                               every point.  Owned (sp_scene_free).       */
 } sp_object;
 
 /* Options of the preview render (scene key `view:`; see preview.h). */
@@ -165,6 +175,28 @@ double sp_xform_det3(const sp_xform *t);
 /* normals.  Shapes are centred on the origin, axis of symmetry y.     */
 /* ------------------------------------------------------------------ */
 
+/* Axis-aligned bounding box of the vertices (lo = +inf, hi = -inf when
+ * there are none). */
+void sp_mesh_bounds(const sp_mesh *m, sp_vec3 *lo, sp_vec3 *hi);
+
+/*
+ * Model conventions (src/scene/fit.c).  sp_mesh_up: rotate a model whose
+ * up axis is `up` ("y", "-y", "z", "-z", "x", "-x") so that it points
+ * along +y, keeping a z-up model's front (-y) toward the viewer (+z):
+ *   z: (x, y, z) -> (x, z, -y)    -z: (x, y, z) -> (x, -z, y)
+ *   x: (x, y, z) -> (-y, x, z)    -x: (x, y, z) -> (y, -x, z)
+ *  -y: (x, y, z) -> (-x, -y, z)    y: unchanged
+ * Returns SP_ERR_INVALID for another string.
+ * sp_mesh_fit: scale uniformly about the bounding-box centre so that the
+ * largest extent becomes size_mm (size_mm <= 0: no scaling), then move
+ * that centre to `center`; *scale (may be NULL) receives the factor.
+ * SP_ERR_INVALID when scaling a model whose largest extent is 0.  Both
+ * recompute the normals.
+ */
+sp_status sp_mesh_up(sp_context *ctx, sp_mesh *m, const char *up);
+sp_status sp_mesh_fit(sp_context *ctx, sp_mesh *m, double size_mm, sp_vec3 center,
+                      double *scale);
+
 /* Polygon and vertex normals from the geometry (Newell; area-weighted). */
 void sp_mesh_compute_normals(sp_mesh *m);
 /* Newell vector of polygon p: the plane normal times twice the area
@@ -190,9 +222,25 @@ sp_status sp_mesh_from_arrays(sp_context *ctx, const double *xyz, int nverts,
  */
 sp_status sp_mesh_merge_coplanar(sp_context *ctx, sp_mesh *m, double tol_mm);
 
+/*
+ * Weld vertices closer than tol_mm (Euclidean) into one, in place: each
+ * vertex joins the first earlier vertex kept within tol_mm, faces are
+ * re-indexed, corners that became equal to their neighbour are removed and
+ * faces left with fewer than 3 corners or a repeated corner are dropped.
+ * Normals are recomputed when the mesh has them.  *welded (vertices
+ * removed) and *dropped (faces removed) may be NULL.  tol_mm <= 0: nothing.
+ */
+sp_status sp_mesh_weld(sp_context *ctx, sp_mesh *m, double tol_mm, int *welded,
+                       int *dropped);
+
+/* Tolerance of the weld applied to model files: this fraction of the
+ * model's bounding-box diagonal (docs/scene.md). */
+#define SP_WELD_RELATIVE 1e-5
+
 /* A model file through Assimp (OBJ, PLY, STL, OFF, 3DS, Collada, glTF...),
- * polygons kept; all meshes of the file joined, node transforms applied.
- * If every face of the file is a triangle, coplanar neighbours are merged.
+ * polygons kept; all meshes of the file joined, node transforms applied,
+ * vertices welded by position (SP_WELD_RELATIVE).  If every face of the
+ * file is a triangle, coplanar neighbours are merged.
  * Faces with fewer than 3 vertices (points, lines) and zero-area faces are
  * dropped with a warning. */
 sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out);
@@ -221,7 +269,5 @@ sp_status sp_mesh_torus(sp_context *ctx, double major, double minor,
 sp_status sp_mesh_revolve(sp_context *ctx, const double *r, const double *y,
                           int n, int segments, sp_mesh *out);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

@@ -26,6 +26,7 @@ void sp_context_init(sp_context *ctx)
 {
     memset(ctx, 0, sizeof *ctx);
     ctx->backend = SP_BACKEND_FAST;
+    sp_limits_default(&ctx->limits);
 }
 
 sp_status sp_fail(sp_context *ctx, sp_status s, const char *fmt, ...)
@@ -64,3 +65,5 @@ int sp_context_threads(const sp_context *ctx)
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (int)n : 1;
 }
+
+const char *sp_version(void) { return SP_VERSION_STRING; }

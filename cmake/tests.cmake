@@ -1,0 +1,34 @@
+# tests.cmake -- tests that are scripts rather than C executables.
+#   install/exports   libscanplane.so exports exactly the public headers'
+#                     functions (GCC only: it reads them with -aux-info)
+# The installed tree itself (example programs through pkg-config and
+# find_package, the Python package) is tested by scripts/test-install.sh,
+# which scripts/test.sh runs after ctest.
+find_program(SP_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(SP_NM nm)
+if(SP_PYTHON3 AND SP_NM AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME install/exports
+           COMMAND ${SP_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/install/check_exports.py
+                   --cc ${CMAKE_C_COMPILER} --include ${CMAKE_SOURCE_DIR}/include
+                   --lib $<TARGET_FILE:scanplane_shared>)
+  set_tests_properties(install/exports PROPERTIES LABELS quick ENVIRONMENT "${SP_TEST_ENV}")
+endif()
+
+# python/pytest: the Python package (python/scanplane) over the build tree's
+# libscanplane.so, with Debian's python3-numpy and python3-pytest.  Not in
+# the sanitizer build (an ASan library cannot be loaded into python3
+# without preloading the runtime).
+if(SP_PYTHON3 AND NOT SP_SANITIZE)
+  execute_process(COMMAND ${SP_PYTHON3} -c "import numpy, pytest"
+                  RESULT_VARIABLE sp_py_ok OUTPUT_QUIET ERROR_QUIET)
+  if(sp_py_ok EQUAL 0)
+    add_test(NAME python/pytest
+             COMMAND ${SP_PYTHON3} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_SOURCE_DIR}/tests/python)
+    set_tests_properties(python/pytest PROPERTIES LABELS quick ENVIRONMENT
+      "${SP_TEST_ENV};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;SCANPLANE_LIBRARY=$<TARGET_FILE:scanplane_shared>")
+  else()
+    message(STATUS "python3-numpy or python3-pytest missing: python/pytest not registered "
+                   "(scripts/install-deps.sh installs them)")
+  endif()
+endif()
