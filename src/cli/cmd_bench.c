@@ -10,6 +10,7 @@
  * of lines (it is ~100x slower); the error is measured on those lines.
  */
 #include "cli/cli.h"
+#include "cli/bench_util.h"
 #include "fringe/fringe.h"
 #include "fringe/fringe_internal.h" /* per-build timing */
 
@@ -159,40 +160,6 @@ static int time_reference(sp_context *ctx, const sp_display *d,
     return 0;
 }
 
-/* The fast backend, 1 thread, with each instruction-set build this CPU
- * runs, on `nl` lines (best of 2): shows what run-time dispatch buys. */
-static void time_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
-                        int nl)
-{
-    double *line = malloc(sizeof(double) * (size_t)d->samples);
-    if (!line)
-        return;
-    printf("  fast, 1 thread, by instruction-set build (%d lines, CPU time):\n", nl);
-    for (int isa = FR_ISA_V4; isa >= FR_ISA_BASE; isa--) {
-        if (!fr_fast_isa_available(isa)) {
-            printf("    %-24s not supported by this CPU\n", fr_fast_isa_name(isa));
-            continue;
-        }
-        double secs = 0;
-        size_t updates = 0;
-        for (int q = 0; q < nl; q++) {
-            int j = (int)((q + 0.5) * d->scanplanes / nl);
-            double best = HUGE_VAL;
-            for (int rep = 0; rep < 2; rep++) {
-                double c0 = cpu_s();
-                if (fr_fringe_line_isa(ctx, d, &ps->lines[j], isa, line))
-                    break;
-                double t = cpu_s() - c0;
-                best = t < best ? t : best;
-            }
-            secs += best;
-            updates += sp_fringe_line_updates(d, &ps->lines[j]);
-        }
-        printf("    %-24s %10.4g updates/s\n", fr_fast_isa_name(isa), updates / secs);
-    }
-    free(line);
-}
-
 static int parse_args(sp_cli_common *c, bench_opts *o, int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
@@ -229,8 +196,12 @@ typedef struct bench_result {
 static void print_results(const sp_display *d, const bench_opts *o,
                           const bench_result *r)
 {
+    char load[96];
+    sp_bench_load(load, sizeof load);
     printf("fringe benchmark: %d scanplanes x %d samples, %d points per scanplane "
            "(depth 5-60 mm)\n", d->scanplanes, d->samples, o->points);
+    printf("  machine load average:           %s, %d cores\n", load,
+           sp_context_threads(&(sp_context){.threads = 0}));
     printf("  point-sample updates per frame: %.4g\n", r->fu);
     printf("  fast backend ISA:               %s\n", sp_fringe_fast_isa());
     printf("  threads used (fast, N threads): %d\n", r->threads);
@@ -295,8 +266,10 @@ static int run_fringe_bench(sp_cli_common *c, const bench_opts *o)
     bench_result res = {(double)frame_updates, (double)ref_updates, t_ref, t_fast_1,
                         t_fast_n, emax, emean, nref, threads};
     print_results(d, o, &res);
+    if (sp_bench_kernels(&c->ctx, d, &ps, frame, (double)frame_updates, o->quick))
+        goto done;
     if (!o->quick)
-        time_builds(&c->ctx, d, &ps, d->scanplanes < 8 ? d->scanplanes : 8);
+        sp_bench_kernel_builds(&c->ctx, d, &ps, d->scanplanes < 8 ? d->scanplanes : 8);
     rc = 0;
 done:
     free(frame);

@@ -187,7 +187,12 @@ void fr_emit_init(const fr_setup *s, const fr_runs *it, fr_emit *em)
 }
 
 static const char *const ISA_NAMES[3] = {
-    "x86-64 baseline (SSE2)", "x86-64-v3 (AVX2+FMA)", "x86-64-v4 (AVX-512)"};
+#if FR_X86_DISPATCH
+    "x86-64 baseline (SSE2)",
+#else
+    "portable C",
+#endif
+    "x86-64-v3 (AVX2+FMA)", "x86-64-v4 (AVX-512)"};
 
 int fr_fast_isa_available(int isa)
 {
@@ -250,12 +255,14 @@ const char *fr_fast_kernel_name(int kernel)
 #define NEWTON_TABLE(W)                                                         \
     {LANES16(NB1, W), LANES16(NB2, W), LANES16(NB3, W), LANES16(NB4, W),        \
      LANES16(NB5, W)}
-static const double NEWTON_16[5][W_MAX] = NEWTON_TABLE(16.0);
 static const double NEWTON_8[5][W_MAX] = NEWTON_TABLE(8.0);
-static const float NEWTON_16F[3][W_MAX] = {LANES16(NB1, 16.0), LANES16(NB2, 16.0),
-                                           LANES16(NB3, 16.0)};
 static const float NEWTON_8F[3][W_MAX] = {LANES16(NB1, 8.0), LANES16(NB2, 8.0),
                                           LANES16(NB3, 8.0)};
+#if FR_X86_DISPATCH
+static const double NEWTON_16[5][W_MAX] = NEWTON_TABLE(16.0);
+static const float NEWTON_16F[3][W_MAX] = {LANES16(NB1, 16.0), LANES16(NB2, 16.0),
+                                           LANES16(NB3, 16.0)};
+#endif
 
 /* cos(2 pi w) = COS_P(y), sin(2 pi w) = w SIN_P(y), y = w^2, |w| <= 1/2:
  * degree 5 in y, interpolated at Chebyshev nodes (fit_sincos.py: within

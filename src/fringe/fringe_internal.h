@@ -103,6 +103,16 @@ const char *fr_fast_isa_name(int isa); /* static string                 */
 enum { FR_KERNEL_RECURRENCE = 0, FR_KERNEL_HORNER = 1 };
 const char *fr_fast_kernel_name(int kernel); /* static string           */
 
+/* One core's peak with build `isa`, measured now (fringe_peak.c): FMA
+ * lane-operations per second (2 flops each) and mixed vector lane-
+ * operations per second (FMAs, float and integer additions); lanes: the
+ * kernel's lane count W.  quick: ~10x shorter timing loops. */
+typedef struct fr_peak {
+    double fma_lanes, mixed_lanes;
+    int lanes;
+} fr_peak;
+void fr_fast_peak(int isa, int quick, fr_peak *out);
+
 /* sp_fringe_line with the fast backend forced to build `isa` (for tests and
  * the benchmark); SP_ERR_UNSUPPORTED when this CPU does not run it. */
 sp_status fr_fringe_line_isa(sp_context *ctx, const sp_display *d,

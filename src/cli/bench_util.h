@@ -1,0 +1,40 @@
+/*
+ * bench_util.h -- clocks and the fringe/encoding parts of `scanplane bench`
+ * (cmd_bench.c calls them; cmd_bench_kernel.c, cmd_bench_cores.c).
+ */
+#ifndef SP_CLI_BENCH_UTIL_H
+#define SP_CLI_BENCH_UTIL_H
+
+#include "scanplane.h"
+
+#include <time.h>
+
+/* Wall-clock seconds (monotonic). */
+static inline double sp_bench_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* CPU seconds of the calling thread: time other processes hold the core
+ * does not count (single-threaded runs only). */
+static inline double sp_bench_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The machine's load average as text ("0.52 0.40 0.33 (1, 5, 15 min)"). */
+void sp_bench_load(char *buf, size_t n);
+
+/* The kernels side by side on the benchmark scene (frames, 1 thread) with
+ * their fraction of peak; `updates`: point-sample updates per frame. */
+int sp_bench_kernels(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                     float *frame, double updates, int quick);
+/* Both kernels per instruction-set build on nl lines. */
+void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                            int nl);
+
+#endif
