@@ -78,13 +78,6 @@ void sp_view_image_free(sp_view_image *im)
 /* Direction sine of a ray that advances dx while advancing dz. */
 static double dir_sine(double dx, double dz) { return dx / hypot(dx, dz); }
 
-static int next_pow2(double v)
-{
-    int n = 1;
-    while (n < v && n < (1 << 28))
-        n <<= 1;
-    return n;
-}
 
 static sp_status check_opts(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
                             double ze)
@@ -131,8 +124,26 @@ static void choose_columns(const sp_display *d, const sp_view_opts *o, spv_geom 
     }
 }
 
-/* Plane-wave band reaching the pupil, and the pupil sampling. */
-static sp_status choose_band(sp_context *ctx, const sp_display *d, spv_geom *g)
+/* Smallest even n >= v whose only prime factors are 2, 3 and 5 (FFTW is
+ * fast on those; a length with a large prime factor was 5x slower). */
+int spv_smooth_even(double v)
+{
+    long n = 2 * (long)ceil(0.5 * v);
+    for (;; n += 2) {
+        long r = n;
+        while (r % 2 == 0)
+            r /= 2;
+        while (r % 3 == 0)
+            r /= 3;
+        while (r % 5 == 0)
+            r /= 5;
+        if (r == 1)
+            return (int)n;
+    }
+}
+
+/* Plane-wave band reaching the pupil: padded length M and band bins. */
+static sp_status choose_spectrum(sp_context *ctx, const sp_display *d, spv_geom *g)
 {
     double hlo, hhi;
     sp_display_extent(d, &hlo, &hhi);
@@ -148,34 +159,91 @@ static sp_status choose_band(sp_context *ctx, const sp_display *d, spv_geom *g)
         return sp_fail(ctx, SP_ERR_RANGE,
                        "view: eye at z = %g mm is too far: the line would need a %.3g-sample "
                        "padded spectrum (at most %.3g)", g->ze, need, SPV_MAX_PAD);
-    g->M = need > 2.0 * g->N ? 2 * (int)ceil(0.5 * need) : 2 * g->N;
+    g->M = spv_smooth_even(fmax(need, 2.0 * g->N));
     g->df = 1.0 / (g->M * g->pitch);
     g->m_lo = (long)ceil((g->s_lo - g->sin_theta) / g->lambda / g->df);
     long m_hi = (long)floor((g->s_hi - g->sin_theta) / g->lambda / g->df);
     g->nb = m_hi >= g->m_lo ? (int)(m_hi - g->m_lo + 1) : 0;
     g->m_c = g->m_lo + g->nb / 2;
     g->f_c = g->sin_theta / g->lambda + g->m_c * g->df;
+    return SP_OK;
+}
+
+/* Largest pupil step the integrand allows: 1 / (2 F_max), F_max the largest
+ * difference of the band's and the focus-plane span's direction sines over
+ * lambda; at least 32 samples across the pupil. */
+static double pupil_step_limit(const spv_geom *g)
+{
+    double r = 0.5 * g->pupil;
     double sk_lo = dir_sine(g->xe - r - g->xf_hi, g->lprime);
     double sk_hi = dir_sine(g->xe + r - g->xf_lo, g->lprime);
     double f_max = fmax(fabs(g->s_hi - sk_lo), fabs(g->s_lo - sk_hi)) / g->lambda;
-    double dp = 0.5 / f_max;
-    if (dp > g->pupil / 32.0)
-        dp = g->pupil / 32.0;
-    double period = g->M * g->pitch;
-    int q = next_pow2(fmax(period / dp, (double)g->nb));
+    return fmin(0.5 / f_max, g->pupil / 32.0);
+}
+
+/* Pupil grid for a given FFT length q: step, samples, first sample. */
+static sp_status set_pupil_grid(sp_context *ctx, spv_geom *g, int q)
+{
     if (q >= (1 << 28))
-        return sp_fail(ctx, SP_ERR_RANGE, "view: pupil sampling too fine (%g mm)", dp);
+        return sp_fail(ctx, SP_ERR_RANGE, "view: pupil sampling too fine (%g mm)",
+                       g->M * g->pitch / q);
     g->Q = q;
-    g->dp = period / q;
+    g->dp = g->M * g->pitch / q;
     g->P = (int)floor(g->pupil / g->dp) + 1;
     if (2 * g->P > g->Q)
         return sp_fail(ctx, SP_ERR_RANGE, "view: pupil %g mm too wide for the line",
                        g->pupil);
     g->p0 = g->xe - 0.5 * (g->P - 1) * g->dp;
-    if ((double)g->cols * g->P > SPV_MAX_KERNEL)
-        return sp_fail(ctx, SP_ERR_RANGE,
-                       "view: %d columns x %d pupil samples is too large a kernel; "
-                       "ask for fewer columns or a smaller pupil", g->cols, g->P);
+    return SP_OK;
+}
+
+/* Auto span: widen it (by less than one pupil step per column) so that the
+ * column spacing is a whole number m of pupil steps, which lets the fast
+ * path evaluate the eye's sum as a convolution (view_fast.c).  An explicit
+ * span keeps its columns; m is set only when its spacing happens to be a
+ * whole number of steps. */
+static void snap_columns(const sp_view_opts *o, spv_geom *g)
+{
+    double w = (g->xf_hi - g->xf_lo) / g->cols / g->dp;
+    if (o->x_max_mm > o->x_min_mm) {
+        double m = nearbyint(w);
+        g->conv_m = m >= 1 && fabs(w - m) <= 1e-9 * m && m < 1e6 ? (int)m : 0;
+        return;
+    }
+    double m = ceil(w * (1.0 - 1e-12));
+    g->conv_m = m < 1 ? 1 : (int)m;
+    double mid = 0.5 * (g->xf_lo + g->xf_hi), half = 0.5 * g->cols * g->conv_m * g->dp;
+    g->xf_lo = mid - half;
+    g->xf_hi = mid + half;
+}
+
+static sp_status choose_band(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
+                             spv_geom *g)
+{
+    sp_status s = choose_spectrum(ctx, d, g);
+    if (s)
+        return s;
+    double period = g->M * g->pitch, lo = g->xf_lo, hi = g->xf_hi;
+    double step = pupil_step_limit(g);
+    /* Snapping widens the span a little, which can lower the step limit:
+     * shorten the step to the limit of the widened span and snap again
+     * (the widening shrinks with the step, so this settles at once). */
+    for (int tries = 0; tries < 8; tries++) {
+        /* a 2-3-5 smooth length, not the next power of two: that could
+         * halve the step for nothing, and the step sets every view's cost */
+        double qmin = fmax(period / step, (double)g->nb);
+        if (qmin >= (1 << 28))
+            return sp_fail(ctx, SP_ERR_RANGE, "view: pupil sampling too fine (%g mm)", step);
+        if ((s = set_pupil_grid(ctx, g, spv_smooth_even(qmin))))
+            return s;
+        g->xf_lo = lo;
+        g->xf_hi = hi;
+        snap_columns(o, g);
+        double limit = pupil_step_limit(g);
+        if (g->dp <= limit * (1.0 + 1e-12))
+            break;
+        step = limit * (1.0 - 1e-9);
+    }
     return SP_OK;
 }
 
@@ -224,7 +292,7 @@ sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts
     g->twin_visible = twin_reaches_eye(d, g);
     g->x_first = sp_display_sample_x(d, 0);
     choose_columns(d, o, g);
-    return choose_band(ctx, d, g);
+    return choose_band(ctx, d, o, g);
 }
 
 /* ------------------------------------------------------------------ */
@@ -232,7 +300,7 @@ sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts
 /* ------------------------------------------------------------------ */
 
 /* Bin m of the zero-padded t spectrum (periodic in m with period M). */
-static double complex t_bin(const fftw_complex *T, long M, long m)
+double complex spv_t_bin(const fftw_complex *T, long M, long m)
 {
     long i = m % M;
     if (i < 0)
@@ -258,7 +326,7 @@ static int keep_bin(const spv_geom *g, long m)
 
 /* S_m: 1/M, the shift to sample 0, exact kz propagation (minus the
  * constant k Z_e), the pupil-start phase of the baseband FFT. */
-static void fill_band_factors(const spv_geom *g, double complex *S)
+void spv_band_factors(const spv_geom *g, double complex *S)
 {
     double inv_l2 = 1.0 / (g->lambda * g->lambda);
     for (int j = 0; j < g->nb; j++) {
@@ -355,6 +423,12 @@ sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int wit
     p->g = *g;
     p->work = calloc((size_t)nwork, sizeof *p->work);
     p->S = malloc(sizeof *p->S * (size_t)(g->nb > 0 ? g->nb : 1));
+    if (with_kernel && (double)g->cols * g->P > SPV_MAX_KERNEL) {
+        spv_plan_destroy(p);
+        return sp_fail(ctx, SP_ERR_RANGE,
+                       "view: %d columns x %d pupil samples is too large a kernel; "
+                       "ask for fewer columns or a smaller pupil", g->cols, g->P);
+    }
     size_t nk = with_kernel ? (size_t)g->cols * g->P : 1;
     p->kr = malloc(sizeof(double) * nk);
     p->ki = malloc(sizeof(double) * nk);
@@ -374,7 +448,7 @@ sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int wit
         return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory (%d x %d kernel)",
                        g->cols, g->P);
     }
-    fill_band_factors(g, p->S);
+    spv_band_factors(g, p->S);
     if (with_kernel)
         fill_kernel(g, p->kr, p->ki, nwork);
     *out = p;
@@ -395,7 +469,7 @@ static void line_pupil(const spv_plan *p, spv_work *w, const float *line)
     memset(w->G, 0, sizeof(fftw_complex) * (size_t)g->Q);
     for (int j = 0; j < g->nb; j++) {
         long m = g->m_lo + j;
-        double complex v = t_bin(w->T, g->M, m) * p->S[j];
+        double complex v = spv_t_bin(w->T, g->M, m) * p->S[j];
         long slot = (m - g->m_c) % g->Q;
         if (slot < 0)
             slot += g->Q;
@@ -507,6 +581,33 @@ static sp_status check_finite(sp_context *ctx, const float *v, int rows, int n)
     return SP_OK;
 }
 
+sp_status spv_render_direct(sp_context *ctx, const float *frame, const spv_geom *g,
+                            float *img)
+{
+    int nt = sp_context_threads(ctx);
+    if (nt > g->rows)
+        nt = g->rows;
+    spv_plan *p;
+    sp_status s = spv_plan_create(ctx, g, nt < 1 ? 1 : nt, 1, &p);
+    if (s)
+        return s;
+    s = render_lines(ctx, p, frame, img);
+    spv_plan_destroy(p);
+    return s;
+}
+
+sp_status spv_check_frame(sp_context *ctx, const float *frame, const spv_geom *g)
+{
+    if (!frame)
+        return sp_fail(ctx, SP_ERR_INVALID, "view: no fringe frame");
+    return check_finite(ctx, frame, g->rows, g->N);
+}
+
+void spv_image_record(const spv_geom *g, sp_view_image *out)
+{
+    fill_image_record(g, out);
+}
+
 sp_status sp_view_render(sp_context *ctx, const sp_display *d, const float *frame,
                          const sp_view_opts *o, sp_view_image *out)
 {
@@ -522,15 +623,12 @@ sp_status sp_view_render(sp_context *ctx, const sp_display *d, const float *fram
     out->data = malloc(sizeof(float) * (size_t)g.rows * g.cols);
     if (!out->data)
         return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory");
-    int nt = sp_context_threads(ctx);
-    if (nt > g.rows)
-        nt = g.rows;
-    spv_plan *p;
-    s = spv_plan_create(ctx, &g, nt < 1 ? 1 : nt, 1, &p);
-    if (s)
-        return s;
-    s = render_lines(ctx, p, frame, out->data);
-    spv_plan_destroy(p);
+    /* the fast path needs columns a whole number of pupil steps apart
+     * (always so for an automatic span) */
+    if (ctx->backend == SP_BACKEND_FAST && g.conv_m > 0)
+        s = spv_render_fast(ctx, frame, &g, 1, &out->data);
+    else
+        s = spv_render_direct(ctx, frame, &g, out->data);
     fill_image_record(&g, out);
     return s;
 }

@@ -7,6 +7,10 @@
 
 #include "scanplane.h"
 
+/* complex.h before fftw3.h makes fftw_complex the C99 double complex. */
+#include <complex.h>
+#include <fftw3.h>
+
 #define SPV_MAX_COLUMNS 65536 /* explicit --columns limit                */
 #define SPV_AUTO_COLUMNS 8192 /* cap of the automatic column count       */
 #define SPV_MAX_KERNEL 1.5e8  /* columns x pupil samples (16 bytes each)   */
@@ -31,11 +35,16 @@ typedef struct spv_geom {
     int Q;                /* pupil FFT length                                */
     double dp, p0;        /* pupil step and first pupil sample (mm)          */
     int P;                /* pupil samples                                   */
+    int conv_m;           /* column spacing = conv_m pupil steps exactly (the
+                             fast path's convolution); 0: not a whole number */
 } spv_geom;
 
 sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts *o,
                         spv_geom *g);
 double spv_column_x(const spv_geom *g, int c);
+
+/* Smallest even n >= v with no prime factor above 5 (fast FFT lengths). */
+int spv_smooth_even(double v);
 
 typedef struct spv_plan spv_plan;
 /* nwork per-thread work buffers; with_kernel: the cols x P eye kernel. */
@@ -43,5 +52,28 @@ sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int wit
                           spv_plan **out);
 void spv_plan_destroy(spv_plan *p);
 const spv_geom *spv_plan_geom(const spv_plan *p);
+
+/* Spectral helpers shared with the fast path. */
+/* Bin m of the zero-padded line spectrum T (r2c, length M), periodic in m. */
+double complex spv_t_bin(const fftw_complex *T, long M, long m);
+/* S_m for the g->nb band bins: 1/M, the shift to sample 0, the exact kz
+ * propagation to the pupil plane, the pupil-start phase, the virtual-only
+ * filter (0 for bins it removes). */
+void spv_band_factors(const spv_geom *g, double complex *S);
+
+/* The fast path (view_fast.c): the views of n geometries of one frame
+ * (all with the same M and conv_m > 0), sharing each line's spectrum and,
+ * between views with the same pupil, its pupil field; imgs[i] receives
+ * rows x cols intensities.  Equal to the direct sums of view.c up to
+ * rounding (tests/view/test_view_fast.c). */
+sp_status spv_render_fast(sp_context *ctx, const float *frame, const spv_geom *geoms, int n,
+                          float **imgs);
+/* A NULL or non-finite frame is an error naming scanplane and sample. */
+sp_status spv_check_frame(sp_context *ctx, const float *frame, const spv_geom *g);
+/* Fill out's record fields (not its data) from g. */
+void spv_image_record(const spv_geom *g, sp_view_image *out);
+/* The direct path (view.c): one view by the explicit eye kernel. */
+sp_status spv_render_direct(sp_context *ctx, const float *frame, const spv_geom *g,
+                            float *img);
 
 #endif

@@ -189,7 +189,14 @@ TEST(auto_tone_shows_the_object)
 
 TEST(cli_tone_option)
 {
-    sp_test_write("vtone_pt.hiro", "0 0.5 -40 0 1\n1 -2 -50 1 1\n");
+    /* a faint row of 30 points and one glint 8 times as bright */
+    char hiro[4096] = "0 0.3 -40 0 8\n";
+    for (int i = 1; i <= 30; i++) {
+        size_t n = strlen(hiro);
+        snprintf(hiro + n, sizeof hiro - n, "%d %.3f -40 %.3f 1\n", i, -3.0 + 0.2 * i,
+                 0.7 * i);
+    }
+    sp_test_write("vtone_pt.hiro", hiro);
     CHECK(SP_TEST_RUN("fringe vtone_pt.hiro -o vtone_f.npy --set scanplanes=1 "
                       "--set samples=8192", "vtone.log") == 0);
     CHECK(SP_TEST_RUN("view vtone_f.npy -q --focus -40 -o vtone_c1.png -o vtone_c1.npy",
