@@ -19,6 +19,8 @@ int sp_cmd_view(int argc, char **argv);
 
 /* The occlusion part of `scanplane bench` (cmd_bench_occlude.c). */
 int sp_bench_occlusion(sp_context *ctx, int quick);
+/* The view part of `scanplane bench` (cmd_bench_view.c): 0 on success. */
+int sp_bench_view(sp_context *ctx, const sp_display *d, int quick);
 
 /* Options shared by the computing verbs. */
 typedef struct sp_cli_common {

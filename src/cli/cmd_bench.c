@@ -2,7 +2,7 @@
  * cmd_bench.c -- `scanplane bench`: point-sample updates per second of the
  * reference backend (1 thread) and the fast backend (1 thread and all
  * threads) on the same random scene in the same run, their ratios, and the
- * per-line relative RMS error between them; then the occlusion benchmark.
+ * per-line relative RMS error between them; then the occlusion benchmark and the view benchmark (cmd_bench_view.c).
  *
  * The scene: random points at depths 5-60 mm behind a Mark I line set
  * (64 x 32768 samples at 1 um unless --display/--set say otherwise), x in
@@ -25,7 +25,8 @@ static const char BENCH_HELP[] =
     "the display, default MIT Mark I: 64 x 32768 samples) and prints point-sample\n"
     "updates per second for the reference backend (1 thread) and the fast backend\n"
     "(1 thread and N threads), their ratios and the per-line relative RMS error\n"
-    "between fast and reference; then runs the occlusion benchmark.\n"
+    "between fast and reference; then the occlusion benchmark and the view benchmark\n"
+    "(one eye view and the 7-eye sweep of `render`, fast and reference paths).\n"
     "\n"
     "  --quick            a smaller scene and shorter timings (~1 s)\n"
     "  --points N         points per scanplane (default 256, quick 64)\n"
@@ -325,5 +326,6 @@ int sp_cmd_bench(int argc, char **argv)
                 c.ctx.error[0] ? ": " : "", c.ctx.error);
         return 1;
     }
-    return 0;
+    fflush(stdout);
+    return sp_bench_view(&c.ctx, &c.display, o.quick) ? 1 : 0;
 }
