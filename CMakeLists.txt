@@ -46,6 +46,7 @@ sp_pkg(ASSIMP assimp)
 sp_pkg(FFTW fftw3)
 sp_pkg(PNG libpng)
 sp_pkg(GIF libgif)
+sp_pkg(CERF libcerf)
 
 include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
 
@@ -84,6 +85,7 @@ endfunction()
 
 sp_stage(core    DEPS PkgConfig::FYAML m)
 sp_stage(io      DEPS PkgConfig::PNG)
+sp_stage(facet   DEPS PkgConfig::CERF m)
 sp_stage(fringe  DEPS OpenMP::OpenMP_C)
 sp_stage(scene   DEPS PkgConfig::ASSIMP PkgConfig::FYAML)
 sp_stage(preview)
@@ -93,6 +95,13 @@ sp_stage(flat)
 # The hot loop is built at -O3 whatever the build type; the vector width is
 # picked at run time inside the kernel (target_clones), not by -march.
 target_compile_options(sp_fringe PRIVATE -O3 -fno-math-errno)
+target_compile_options(sp_facet PRIVATE -O2 -fno-math-errno)
+# Generator of src/facet/erf45_table.h (run by hand; see the file).
+add_executable(gen_erf45 EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/tools/gen_erf45.c)
+target_link_libraries(gen_erf45 PRIVATE PkgConfig::CERF ${M_LIB})
+# Prints the error tables of docs/facet.md (run by hand).
+add_executable(facet_tables EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/tools/facet_tables.c)
+target_link_libraries(facet_tables PRIVATE scanplane_static)
 
 # The library: libscanplane.so (target scanplane_shared, exported as
 # Scanplane::scanplane) and libscanplane.a (target scanplane_static, exported
