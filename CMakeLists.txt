@@ -56,7 +56,8 @@ sp_stage(sp_io      DIRS io      DEPS sp_core PNG::PNG)
 sp_stage(sp_fringe  DIRS fringe  DEPS sp_core OpenMP::OpenMP_C)
 sp_stage(sp_scene   DIRS scene   DEPS sp_core PkgConfig::ASSIMP PkgConfig::FYAML)
 sp_stage(sp_preview DIRS preview DEPS sp_scene sp_io)
-sp_stage(sp_occlude DIRS slice occlude DEPS sp_scene sp_io sp_fringe OpenMP::OpenMP_C)
+sp_stage(sp_shade   DIRS shade   DEPS sp_core ${M_LIB})
+sp_stage(sp_occlude DIRS slice occlude dense DEPS sp_scene sp_shade sp_io sp_fringe OpenMP::OpenMP_C)
 sp_stage(sp_view    DIRS view    DEPS sp_io PkgConfig::FFTW ${GIF_LIB} OpenMP::OpenMP_C)
 # The hot loop is built at -O3 whatever the build type; the vector width is
 # picked at run time inside the kernel (target_clones), not by -march.
@@ -64,7 +65,7 @@ target_compile_options(sp_fringe PRIVATE -O3 -fno-math-errno)
 
 file(GLOB CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(scanplane ${CLI_SRCS})
-target_link_libraries(scanplane PRIVATE sp_view sp_occlude sp_preview sp_fringe
+target_link_libraries(scanplane PRIVATE sp_view sp_occlude sp_shade sp_preview sp_fringe
                       sp_scene sp_io sp_core)
 install(TARGETS scanplane RUNTIME DESTINATION bin)
 
@@ -82,7 +83,7 @@ foreach(td ${TEST_DIRS})
       if(TARGET sp_${stage})
         target_link_libraries(${tname} PRIVATE sp_${stage})
       else()
-        target_link_libraries(${tname} PRIVATE sp_view sp_occlude sp_preview
+        target_link_libraries(${tname} PRIVATE sp_view sp_occlude sp_shade sp_preview
                               sp_fringe sp_scene sp_io sp_core)
       endif()
       add_test(NAME ${stage}/${tname} COMMAND ${tname}

@@ -210,6 +210,10 @@ sp_status sp_extents_insert(sp_extent_list *l, double start, double end,
 /* out = [lo, hi] minus l (out is cleared first). */
 sp_status sp_extents_complement(const sp_extent_list *l, double lo, double hi,
                                 sp_extent_list *out);
+/* out = l intersected with r[0..n-1] (sorted, disjoint); out is cleared
+ * first.  Pieces of zero length are dropped. */
+sp_status sp_extents_intersect(const sp_extent_list *l, const sp_extent *r, int n,
+                               sp_extent_list *out);
 /* 1 when one extent of l contains [lo, hi] (within tol). */
 int sp_extents_covers(const sp_extent_list *l, double lo, double hi,
                       double tol);
@@ -373,5 +377,7 @@ sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
+#include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
+#include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 
 #endif /* SCANPLANE_H */

@@ -93,6 +93,8 @@ typedef struct sp_occlude_stats {
     size_t points_culled;  /* removed in stage 2                            */
     size_t points_dropped; /* removed in stage 6 (fully occluded)           */
     size_t points_out;     /* written in stage 7                            */
+    size_t points_dense;   /* dense-surface points populated (docs/dense.md),
+                              before stage 2                                 */
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */
@@ -107,9 +109,21 @@ typedef struct sp_mask {
                               (0 0 for a horizontal face)                    */
 } sp_mask;
 
+/* Where a mask's ends lie on its face's edges: end k (x_k, z_k) is on the
+ * mesh edge from vertex v[k][0] to v[k][1] (mesh-local indices) at
+ * parameter t[k] from the first, end = P[v0] + t (P[v1] - P[v0]); a vertex
+ * on the scanplane has v[k][0] == v[k][1] and t 0.  Lets dense surfaces
+ * interpolate vertex normals (Phong) and find model-space positions. */
+typedef struct sp_mask_edge {
+    int v[2][2];
+    double t[2];
+} sp_mask_edge;
+
 typedef struct sp_mask_line {
     int count, cap;
     sp_mask *v;            /* owned */
+    sp_mask_edge *edge;    /* owned; edge[i] belongs to v[i] (sp_slice_masks
+                              fills it; NULL in masks made by hand)          */
 } sp_mask_line;
 
 /* Masks of every scanplane: lines[j] is scanplane j. */
@@ -170,8 +184,12 @@ sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
 /*
  * Stages 5-7 for all lines: pts (from stages 1-2) against masks -> *out
  * (initialised by the call; free with sp_pointset_free) holding the visible
- * points, each with nregions >= 1 visible regions within its contribution
- * range (sp_emitter_range).  Parallel over scanplanes.  stats may be NULL.
+ * points, each with nregions >= 1 visible regions within its visibility
+ * span.  Input regions: an input emitter with nregions >= 0 is visible
+ * before occlusion only in its regions (a dense point's polygon-plane
+ * limit), so its output regions are its input regions minus the shadows,
+ * within the span; nregions = -1 means the whole line.  masks may be NULL
+ * (no occluders).  Parallel over scanplanes.  stats may be NULL.
  */
 sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
                            const sp_pointset *pts, const sp_maskset *masks,
@@ -185,9 +203,16 @@ sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
                             sp_occlude_stats *stats);
 
 /*
- * All seven stages on frame `frame` of a scene (every object, whatever its
- * representation, is treated as a wireframe).  d: the display to use (NULL:
- * sc->display).  *out initialised by the call; free with sp_pointset_free.
+ * Frame `frame` of a scene -> visible emitters.  Each object gives emitters
+ * by its representation: wireframe objects points on their edges (stages 1
+ * and 2), dense ones shaded points on their faces (dense.h; anisotropic and
+ * microfacet objects are wireframes until their stages exist).  Every
+ * object's faces are masks (stages 3-4) that occlude every point of its
+ * scanplane (stages 5-7), except points of `occlusion: plane` objects,
+ * which keep their polygon-plane limit only.  Wireframe points use o->seed
+ * and o->random_phase, dense points the scene's random_seed and their
+ * `surface:` keys.  d: the display to use (NULL: sc->display).  *out
+ * initialised by the call; free with sp_pointset_free.
  */
 sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                            const sp_display *d, int frame,

@@ -52,11 +52,47 @@ typedef struct sp_material {
 void sp_material_default(sp_material *m);
 
 typedef enum sp_representation {
-    SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)     */
-    SP_REPR_DENSE,         /* later: dense points along face segments */
-    SP_REPR_ANISOTROPIC,   /* later                                   */
-    SP_REPR_MICROFACET     /* later                                   */
+    SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)      */
+    SP_REPR_DENSE,         /* shaded points packed along face segments
+                              (docs/dense.md)                          */
+    SP_REPR_ANISOTROPIC,   /* later (issue 9); wireframe until then    */
+    SP_REPR_MICROFACET     /* later (issue 10); wireframe until then   */
 } sp_representation;
+
+/*
+ * How a dense (or anisotropic) object becomes points: the keys of its
+ * `surface:` mapping (docs/dense.md).  Ignored for wireframe objects.
+ */
+typedef struct sp_surface {
+    double density_per_mm; /* points per mm along the cross-section contour
+                              (default 10; the seed's 5 with a vertical
+                              diffuser)                                    */
+    int random_phase;      /* 1 (default): phase from a hash of the point's
+                              identity; 0: every phase 0 (`phase: zero`)    */
+    double jitter_mm;      /* random offset along the contour, uniform in
+                              [-jitter/2, +jitter/2] (default 0; at most the
+                              spacing 1/density)                          */
+    int smooth_normals;    /* 1 (default): Phong-interpolated vertex
+                              normals; 0: polygon normals (`normals: flat`) */
+    double gamma;          /* amplitude = I^(gamma/2) x normalisation
+                              (default 1)                                  */
+    int backface_cull;     /* 1 (default): the model is closed: faces turned
+                              away from the whole view zone give no points
+                              and each point radiates only where its face is
+                              front-facing (the polygon-plane limit)        */
+    int occlusion_plane;   /* 0 (default, `occlusion: exact`): occluded by
+                              every mask; 1 (`plane`): culling and the
+                              plane limit only                             */
+} sp_surface;
+
+/* The defaults above. */
+void sp_surface_default(sp_surface *s);
+
+/* Limits of dense objects (docs/dense.md): at most SP_DENSE_MAX_POINTS dense
+ * points in one frame (about 1.8 GB of emitters), and densities up to
+ * SP_DENSE_MAX_DENSITY points per mm (ten per Mark I sample). */
+#define SP_DENSE_MAX_POINTS 10000000
+#define SP_DENSE_MAX_DENSITY 10000.0
 
 typedef enum sp_light_kind {
     SP_LIGHT_POINT = 0,
@@ -94,6 +130,7 @@ typedef struct sp_object {
                                placement, frame times each               */
     sp_material material;
     sp_representation representation;
+    sp_surface surface;     /* `surface:` keys (dense objects)           */
 } sp_object;
 
 /* Options of the preview render (scene key `view:`; see preview.h). */
@@ -121,6 +158,8 @@ typedef struct sp_scene {
     sp_light *lights;
     int frames;             /* animation frame count, >= 1                 */
     sp_scene_view view;     /* preview options from `view:`                */
+    unsigned long long random_seed; /* `random_seed:` (default 1): seeds the
+                               random phases and jitter of dense points     */
 } sp_scene;
 
 /* Parse a scene file (YAML or JSON).  *sc is initialised by the call; free
@@ -137,6 +176,14 @@ void sp_scene_free(sp_scene *sc);
  * *out is allocated by the call; free with sp_mesh_free. */
 sp_status sp_scene_object_mesh(sp_context *ctx, const sp_scene *sc, int obj,
                                int frame, sp_mesh *out);
+
+/* The number of dense points object `obj` gives at `frame` on display d,
+ * estimated without slicing: density x the total length of its faces'
+ * cross-sections with the scanplanes (exact for convex faces; the count
+ * differs by the rounding of each contour's count to an integer).  0 for
+ * objects that are not dense; HUGE_VAL when out of memory.  The loader
+ * refuses a scene whose frames would exceed SP_DENSE_MAX_POINTS by it. */
+double sp_scene_dense_estimate(const sp_scene *sc, const sp_display *d, int obj, int frame);
 
 /* The model-to-world transform of object `obj` at `frame`:
  * A^frame * P, with P the placement steps and A the animation steps, each

@@ -14,9 +14,10 @@
 static const char HELP[] =
     "usage: scanplane occlude [SCENE] -o POINTS.hiro [options]\n"
     "\n"
-    "Occlusion processing for wireframe scenes (the seed's OccFilt): the edges\n"
-    "of every polygon become point sources, one line per scanplane, each with\n"
-    "the hologram regions through which it is visible.  With no SCENE the\n"
+    "Occlusion processing (the seed's OccFilt): wireframe objects become point\n"
+    "sources on their polygon edges, dense ones shaded points packed along\n"
+    "their faces (docs/dense.md), one line per scanplane, each with the\n"
+    "hologram regions through which it is visible.  With no SCENE the\n"
     "built-in tumbling cubes are used.\n"
     "\n"
     "  -o, --output FILE  point file to write (required)\n"
@@ -75,6 +76,7 @@ int sp_cmd_occlude(int argc, char **argv)
     sp_scene sc;
     if (sp_occ_cli_load_scene(ctx, scene, &sc))
         return sp_cli_error(ctx);
+    sp_occ_cli_scene_phases(&o, argc, argv, &sc);
     c.display = sc.display;
     if (sp_cli_common_finish(&c)) {
         sp_scene_free(&sc);
@@ -209,8 +211,11 @@ void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame)
 
 void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
 {
-    fprintf(f, "%zu points from edges, %zu culled, %zu fully occluded, %zu written; "
+    fprintf(f, "%zu points from edges, ", st->points_edges);
+    if (st->points_dense)
+        fprintf(f, "%zu dense, ", st->points_dense);
+    fprintf(f, "%zu culled, %zu fully occluded, %zu written; "
                "%zu masks (%.1f per scanplane)",
-            st->points_edges, st->points_culled, st->points_dropped, st->points_out,
+            st->points_culled, st->points_dropped, st->points_out,
             st->masks, lines > 0 ? (double)st->masks / lines : 0.0);
 }

@@ -227,6 +227,7 @@ int sp_cmd_render(int argc, char **argv)
     sp_scene sc;
     if (sp_occ_cli_load_scene(ctx, ra.scene, &sc))
         return sp_cli_error(ctx);
+    sp_occ_cli_scene_phases(&o, argc, argv, &sc);
     c.display = sc.display;
     int f0, f1, rc = 0;
     if (sp_cli_common_finish(&c)) {

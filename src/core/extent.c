@@ -117,6 +117,27 @@ sp_status sp_extents_complement(const sp_extent_list *l, double lo, double hi,
     return SP_OK;
 }
 
+sp_status sp_extents_intersect(const sp_extent_list *l, const sp_extent *r, int n,
+                               sp_extent_list *out)
+{
+    sp_extents_clear(out);
+    int i = 0, k = 0; /* merge-walk of two sorted lists */
+    while (i < l->count && k < n) {
+        double a = l->v[i].start > r[k].start ? l->v[i].start : r[k].start;
+        double b = l->v[i].end < r[k].end ? l->v[i].end : r[k].end;
+        if (b > a) {
+            if (reserve(out, out->count + 1))
+                return SP_ERR_NOMEM;
+            out->v[out->count++] = (sp_extent){a, b};
+        }
+        if (l->v[i].end < r[k].end)
+            i++;
+        else
+            k++;
+    }
+    return SP_OK;
+}
+
 int sp_extents_covers(const sp_extent_list *l, double lo, double hi, double tol)
 {
     for (int i = 0; i < l->count; i++)

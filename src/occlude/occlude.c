@@ -253,14 +253,40 @@ static sp_status occlude_sorted(const sp_display *d, const sp_emitter *e,
     return SP_OK;
 }
 
+/* Input regions (the "occlusion input regions" contract: an emitter with
+ * nregions >= 0 is visible before occlusion only there, e.g. a dense
+ * point's polygon-plane limit).  The span narrows to their hull; 0 when
+ * nothing of them lies in it. */
+static int input_hull(const sp_emitter *e, double *lo, double *hi)
+{
+    if (e->nregions == 0)
+        return 0;
+    double a = e->regions[0].start, b = e->regions[e->nregions - 1].end;
+    *lo = a > *lo ? a : *lo;
+    *hi = b < *hi ? b : *hi;
+    return *hi > *lo;
+}
+
+/* vis = vis intersected with e's input regions (tmp: scratch). */
+static sp_status keep_input(const sp_emitter *e, sp_extent_list *vis, sp_extent_list *tmp)
+{
+    if (sp_extents_intersect(vis, e->regions, e->nregions, tmp))
+        return SP_ERR_NOMEM;
+    sp_extent_list t = *vis;
+    *vis = *tmp;
+    *tmp = t;
+    return SP_OK;
+}
+
 static sp_status occlude_line(const sp_display *d, const sp_line *pts,
                               const sp_mask_line *ml, const sp_occlude_opts *o,
                               sp_pointset *out, int j, line_counts *c)
 {
     sp_status st = SP_OK;
-    sp_extent_list occ, vis;
+    sp_extent_list occ, vis, tmp;
     sp_extents_init(&occ);
     sp_extents_init(&vis);
+    sp_extents_init(&tmp);
     int nm = ml ? ml->count : 0;
     sorted_mask *sm = NULL;
     if (o->accelerate && nm > 0) {
@@ -283,6 +309,10 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
         }
         if (!o->range_only) /* the seed's span: the whole hologram */
             sp_display_extent(d, &lo, &hi);
+        if (e->nregions >= 0 && !input_hull(e, &lo, &hi)) {
+            c->dropped++; /* its input regions miss the span */
+            continue;
+        }
         if (sm) {
             st = occlude_sorted(d, e, sm, nm, lo, hi, o, &occ, c);
         } else {
@@ -296,6 +326,8 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
             continue;
         }
         if ((st = sp_extents_complement(&occ, lo, hi, &vis)))
+            break;
+        if (e->nregions >= 0 && (st = keep_input(e, &vis, &tmp)))
             break;
         if (vis.count == 0) {
             c->dropped++;
@@ -311,6 +343,7 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
     free(sm);
     sp_extents_free(&occ);
     sp_extents_free(&vis);
+    sp_extents_free(&tmp);
     return st;
 }
 

@@ -14,8 +14,10 @@
     "  --backface-cull    drop the edges of polygons whose front is seen from no\n" \
     "                     point of the hologram (off by default, as in the seed;\n" \
     "                     also spelt --backface-culling, --cull-backfaces)\n"        \
-    "  --seed N           seed of the random point phases (default 1)\n"           \
-    "  --zero-phase       every point phase 0 instead of random\n"                 \
+    "  --seed N           seed of the random point phases (default: the scene's\n"  \
+    "                     random_seed, 1 if it has none)\n"                        \
+    "  --zero-phase       every point phase 0 instead of random (dense surfaces\n" \
+    "                     too: phase: zero)\n"                                     \
     "  --amplitude A      amplitude of every edge point (default 1)\n"             \
     "  --z-min MM, --z-max MM, --x-min MM, --x-max MM\n"                           \
     "                     cull points outside these limits (defaults: none;\n"     \
@@ -33,6 +35,11 @@ int sp_occ_cli_int(const char *s, int lo, int hi, int *out);
 
 /* Load SCENE, or the built-in tumbling cubes when path is NULL. */
 sp_status sp_occ_cli_load_scene(sp_context *ctx, const char *path, sp_scene *sc);
+
+/* The phase options against the scene (dense_cli.c): --seed N replaces the
+ * scene's random_seed, which otherwise seeds the edge points too;
+ * --zero-phase sets every dense object's phase to zero. */
+void sp_occ_cli_scene_phases(sp_occlude_opts *o, int argc, char **argv, sp_scene *sc);
 
 /* "dir/points.hiro", 7 -> "dir/points_0007.hiro". */
 void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame);

@@ -1,13 +1,173 @@
 /*
- * occlude_scene.c -- OccFilt on one frame of a scene: world-space meshes of
- * every object (sp_scene_object_mesh) -> sp_occlude_meshes.  Kept apart
- * from occlude.c so that code using only the mesh-level stages does not
- * need the scene library.
+ * occlude_scene.c -- one frame of a scene -> visible emitters: world-space
+ * meshes of every object (sp_scene_object_mesh), emitters from each object
+ * by its representation, the masks of every object's faces, occlusion.
+ * Kept apart from occlude.c so that code using only the mesh-level stages
+ * does not need the scene library.
+ *
+ *   wireframe   points on the polygon edges (stage 1, sp_slice_points);
+ *   dense       shaded points packed along the face cross-sections
+ *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
+ *   anisotropic, microfacet: wireframes until their stages exist.
+ * Every object's faces occlude (stages 3-4, sp_slice_masks); the emitters
+ * then go through stages 2 and 5-7 together, except those of dense objects
+ * with `occlusion: plane`, which keep only their polygon-plane limit.
  */
 #include "scanplane.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* What each object gives. */
+typedef struct frame_parts {
+    int n;
+    unsigned char *edges;      /* [n] 1: the object gives edge points      */
+    sp_dense_object *dense;    /* the dense objects                        */
+    int ndense;
+} frame_parts;
+
+/* The dispatch on representation.  A new representation adds a case here
+ * and its emitters in occlude_frame. */
+static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh *m,
+                              frame_parts *fp)
+{
+    int n = sc->nobjects, base = 0;
+    fp->n = n;
+    fp->ndense = 0;
+    fp->edges = calloc((size_t)(n > 0 ? n : 1), 1);
+    fp->dense = malloc((size_t)(n > 0 ? n : 1) * sizeof *fp->dense);
+    if (!fp->edges || !fp->dense)
+        return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
+    for (int i = 0; i < n; base += m[i].npolys, i++) {
+        switch (sc->objects[i].representation) {
+        case SP_REPR_DENSE:
+            fp->dense[fp->ndense++] = sp_dense_object_of(sc, i, base, &m[i]);
+            break;
+        case SP_REPR_WIREFRAME:
+        case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
+        case SP_REPR_MICROFACET:  /* issue 10: wireframe until then */
+        default:
+            fp->edges[i] = 1;
+            break;
+        }
+    }
+    return SP_OK;
+}
+
+/* Stage 1 for the objects that give edge points: one call over all meshes
+ * (polygon ids and the merging of coincident points as for a wireframe
+ * scene), then the points of other objects are dropped. */
+static sp_status edge_points(sp_context *ctx, const sp_display *d, const sp_mesh *m,
+                             const frame_parts *fp, const sp_occlude_opts *o, sp_pointset *pts,
+                             sp_occlude_stats *stats)
+{
+    int any = 0;
+    for (int i = 0; i < fp->n; i++)
+        any |= fp->edges[i];
+    if (!any) {
+        sp_status st = sp_pointset_init(pts, d->scanplanes);
+        return st ? sp_fail(ctx, st, "occlusion: out of memory") : SP_OK;
+    }
+    sp_status st = sp_slice_points(ctx, d, m, fp->n, o, pts, stats);
+    if (st)
+        return st;
+    size_t kept = 0;
+    for (int j = 0; j < pts->nlines; j++) {
+        sp_line *l = &pts->lines[j];
+        int w = 0;
+        for (int i = 0; i < l->count; i++)
+            if (l->pts[i].object >= 0 && l->pts[i].object < fp->n && fp->edges[l->pts[i].object])
+                l->pts[w++] = l->pts[i];
+        l->count = w;
+        kept += (size_t)w;
+    }
+    stats->points_edges = kept;
+    return SP_OK;
+}
+
+static sp_status dense_points(sp_context *ctx, const sp_scene *sc, const sp_display *d,
+                              const frame_parts *fp, const sp_maskset *ms, sp_pointset *pts,
+                              sp_pointset *plane, sp_occlude_stats *stats)
+{
+    if (fp->ndense == 0)
+        return SP_OK;
+    sp_dense_plan *plan = NULL;
+    sp_dense_env env = sp_dense_env_of(sc);
+    sp_status st = sp_dense_plan_make(ctx, d, fp->dense, fp->ndense, ms, &plan);
+    for (int k = 0; k < fp->ndense && !st; k++)
+        st = sp_dense_emit(ctx, d, plan, k, &env, pts, plane, &stats->points_dense);
+    if (st == SP_ERR_RANGE || st == SP_ERR_INVALID) { /* say which scene */
+        char msg[SP_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", ctx->error);
+        st = sp_fail(ctx, st, "%s: %s", sc->path[0] ? sc->path : "scene", msg);
+    }
+    sp_dense_plan_free(plan);
+    return st;
+}
+
+/* Append every emitter of src to dst (regions copied). */
+static sp_status append_points(sp_context *ctx, sp_pointset *dst, const sp_pointset *src)
+{
+    for (int j = 0; j < src->nlines; j++)
+        for (int i = 0; i < src->lines[j].count; i++)
+            if (sp_pointset_add(dst, j, &src->lines[j].pts[i]))
+                return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
+    return SP_OK;
+}
+
+static sp_status check_opts(sp_context *ctx, const sp_occlude_opts *o)
+{
+    if (!(o->z_max_mm <= 0) || !(o->merge_tol_mm >= 0) || !(o->geom_eps_mm >= 0))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "occlusion options: z_max_mm must be <= 0 and tolerances >= 0");
+    if (!isfinite(o->amplitude))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "occlusion options: amplitude must be finite, not %g", o->amplitude);
+    return SP_OK;
+}
+
+static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
+                               const sp_mesh *m, const sp_occlude_opts *o, sp_pointset *out,
+                               sp_occlude_stats *stats)
+{
+    sp_occlude_stats local;
+    memset(&local, 0, sizeof local);
+    frame_parts fp;
+    memset(&fp, 0, sizeof fp);
+    sp_pointset pts, plane, seen;
+    sp_maskset ms;
+    memset(&pts, 0, sizeof pts);
+    memset(&seen, 0, sizeof seen);
+    memset(&ms, 0, sizeof ms);
+    sp_status st = sp_pointset_init(&plane, d->scanplanes);
+    if (st)
+        return sp_fail(ctx, st, "occlusion: out of memory");
+    if (!(st = check_opts(ctx, o)) && !(st = sort_objects(ctx, sc, m, &fp)) &&
+        !(st = edge_points(ctx, d, m, &fp, o, &pts, &local)) &&
+        !(st = sp_slice_masks(ctx, d, m, fp.n, o, &ms)) &&
+        !(st = dense_points(ctx, sc, d, &fp, &ms, &pts, &plane, &local)) &&
+        !(st = sp_occlude_cull(ctx, d, o, &pts, &local)) &&
+        !(st = sp_occlude_cull(ctx, d, o, &plane, &local))) {
+        for (int j = 0; j < ms.nlines; j++)
+            local.masks += (size_t)ms.lines[j].count;
+        st = sp_occlude_lines(ctx, d, &pts, &ms, o, out, &local);
+        if (!st && sp_pointset_count(&plane) > 0 &&
+            !(st = sp_occlude_lines(ctx, d, &plane, NULL, o, &seen, &local)))
+            st = append_points(ctx, out, &seen);
+        if (st)
+            sp_pointset_free(out);
+    }
+    sp_pointset_free(&pts);
+    sp_pointset_free(&plane);
+    sp_pointset_free(&seen);
+    sp_maskset_free(&ms);
+    free(fp.edges);
+    free(fp.dense);
+    if (!st && stats)
+        *stats = local;
+    return st;
+}
 
 sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                            const sp_display *d, int frame,
@@ -15,6 +175,11 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                            sp_occlude_stats *stats)
 {
     memset(out, 0, sizeof *out);
+    sp_occlude_opts def;
+    if (!o) {
+        sp_occlude_opts_default(&def);
+        o = &def;
+    }
     if (!d)
         d = &sc->display;
     if (frame < 0 || frame >= (sc->frames > 0 ? sc->frames : 1))
@@ -38,7 +203,7 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
             }
     }
     if (!st)
-        st = sp_occlude_meshes(ctx, d, m, n, o, out, stats);
+        st = occlude_frame(ctx, sc, d, m, o, out, stats);
     for (int i = 0; i < n; i++)
         sp_mesh_free(&m[i]);
     free(m);

@@ -105,6 +105,8 @@ sp_status sp_scene_default(sp_context *ctx, sp_scene *sc)
         sp_material_default(&o->material);
         memcpy(o->material.color, grey[i], sizeof grey[i]);
         o->representation = SP_REPR_WIREFRAME;
+        sp_surface_default(&o->surface);
+        o->surface.smooth_normals = 0; /* a cube's faces are flat */
         o->steps = calloc(3, sizeof *o->steps);
         o->anim = calloc(1, sizeof *o->anim);
         if (!o->steps || !o->anim) {

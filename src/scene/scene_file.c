@@ -61,9 +61,13 @@ static sp_status check_keys(const pctx *pc, struct fy_node *map, const char *wha
                 strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
                 strncat(list, allowed[i], sizeof list - strlen(list) - 1);
             }
+            const char *near = sp_closest_name(key, allowed);
+            char hint[96] = "";
+            if (near)
+                snprintf(hint, sizeof hint, "did you mean '%s'? ", near);
             return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, fy_node_pair_key(p),
-                                "unknown key '%s' in %s (expected one of: %s)", key,
-                                what, list);
+                                "unknown key '%s' in %s (%sexpected one of: %s)", key,
+                                what, hint, list);
         }
     }
     return SP_OK;
@@ -597,11 +601,13 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
 
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
-    static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate", "animation", NULL};
+    static const char *const keys[] = {"name",      "model",   "transform", "material",
+                                       "representation", "animate", "animation", "surface",
+                                       NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
     sp_material_default(&o->material);
+    sp_surface_default(&o->surface);
     o->representation = SP_REPR_WIREFRAME;
     if ((s = need_mapping(pc, n, "object")) || (s = check_keys(pc, n, "an object", keys)))
         return s;
@@ -628,6 +634,13 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "representation")) &&
         (s = parse_representation(pc, v, &o->representation)))
         return s;
+    if ((v = lookup(n, "surface"))) { /* dense objects: docs/dense.md */
+        if ((s = sp_surface_parse(pc->ctx, pc->path, v, &o->surface)))
+            return s;
+        if (o->representation == SP_REPR_WIREFRAME || o->representation == SP_REPR_MICROFACET)
+            sp_warn(pc->ctx, "%s: object '%s': 'surface' applies to dense objects only; "
+                             "ignored for this one", pc->path, o->name);
+    }
     return SP_OK;
 }
 
@@ -640,12 +653,21 @@ static sp_status parse_objects(const pctx *pc, struct fy_node *n, sp_scene *sc)
     sc->objects = calloc((size_t)(k ? k : 1), sizeof *sc->objects);
     if (!sc->objects)
         return sp_fail(pc->ctx, SP_ERR_NOMEM, "out of memory");
+    /* where the point cap's error points for each object: its density */
+    struct fy_node **where = calloc((size_t)(k ? k : 1), sizeof *where);
+    if (!where)
+        return sp_fail(pc->ctx, SP_ERR_NOMEM, "out of memory");
     void *it = NULL;
     for (int i = 0; i < k && !s; i++) {
         sc->nobjects = i + 1; /* so that sp_scene_free releases a partial one */
-        s = parse_object(pc, fy_node_sequence_iterate(n, &it), i, &sc->objects[i]);
+        struct fy_node *on = fy_node_sequence_iterate(n, &it), *sf = lookup(on, "surface");
+        s = parse_object(pc, on, i, &sc->objects[i]);
+        where[i] = sf && lookup(sf, "density_per_mm") ? lookup(sf, "density_per_mm") : sf ? sf : on;
         sp_progress(pc->ctx, "scene", (double)(i + 1) / k);
     }
+    if (!s)
+        s = sp_scene_check_dense_cap(pc->ctx, sc, where);
+    free(where);
     return s;
 }
 
@@ -875,6 +897,7 @@ sp_status sp_scene_init_defaults(sp_context *ctx, sp_scene *sc)
     sp_display_default(&sc->display);
     sp_scene_view_default(&sc->view);
     sc->frames = 1;
+    sc->random_seed = 1;
     sc->ambient = 1.0; /* I_amb of eq. 2.1; materials scale it by k_amb */
     sc->lights = malloc(sizeof *sc->lights);
     if (!sc->lights)
@@ -888,7 +911,7 @@ sp_status sp_scene_init_defaults(sp_context *ctx, sp_scene *sc)
 static sp_status parse_root(const pctx *pc, struct fy_node *root, sp_scene *sc)
 {
     static const char *const keys[] = {"display", "display_file", "objects", "lights",
-                                       "view", "animation", NULL};
+                                       "view", "animation", "random_seed", NULL};
     sp_status s;
     if ((s = need_mapping(pc, root, "the scene file's top level")) ||
         (s = check_keys(pc, root, "the scene", keys)))
@@ -909,6 +932,12 @@ static sp_status parse_root(const pctx *pc, struct fy_node *root, sp_scene *sc)
         return s;
     if ((v = lookup(root, "animation")) && (s = parse_animation(pc, v, sc)))
         return s;
+    long seed;
+    if ((v = lookup(root, "random_seed"))) {
+        if ((s = sp_yaml_int(pc->ctx, pc->path, v, "random_seed", 0, 9007199254740992L, &seed)))
+            return s;
+        sc->random_seed = (unsigned long long)seed;
+    }
     if (!(v = lookup(root, "objects")))
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, root,
                             "the scene has no 'objects:' list");

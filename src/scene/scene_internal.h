@@ -36,4 +36,21 @@ double sp_mesh_diagonal(const sp_mesh *m);
  * directional light; *sc zeroed first. */
 sp_status sp_scene_init_defaults(sp_context *ctx, sp_scene *sc);
 
+/* --- scene_surface.c ------------------------------------------------ */
+struct fy_node;
+
+/* The `surface:` mapping of an object into *sf (which holds the defaults);
+ * errors located in `path`, unknown keys with a suggestion. */
+sp_status sp_surface_parse(sp_context *ctx, const char *path, struct fy_node *map,
+                           sp_surface *sf);
+
+/* The name of `names` (NULL-terminated) closest to `word` when it is close
+ * enough to be a misspelling of it, else NULL. */
+const char *sp_closest_name(const char *word, const char *const *names);
+
+/* The point cap (SP_DENSE_MAX_POINTS) over the frames of sc, with the error
+ * located at where[i] for object i (where may be NULL). */
+sp_status sp_scene_check_dense_cap(sp_context *ctx, const sp_scene *sc,
+                                   struct fy_node *const *where);
+
 #endif

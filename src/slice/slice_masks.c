@@ -42,13 +42,15 @@ void sp_maskset_free(sp_maskset *m)
 {
     if (!m)
         return;
-    for (int j = 0; j < m->nlines; j++)
+    for (int j = 0; j < m->nlines; j++) {
         free(m->lines[j].v);
+        free(m->lines[j].edge);
+    }
     free(m->lines);
     memset(m, 0, sizeof *m);
 }
 
-static sp_status push_mask(sp_mask_line *l, const sp_mask *mk)
+static sp_status push_mask(sp_mask_line *l, const sp_mask *mk, const sp_mask_edge *me)
 {
     if (l->count == l->cap) {
         int cap = l->cap ? 2 * l->cap : 16;
@@ -58,8 +60,13 @@ static sp_status push_mask(sp_mask_line *l, const sp_mask *mk)
         if (!v)
             return SP_ERR_NOMEM;
         l->v = v;
+        sp_mask_edge *e = realloc(l->edge, (size_t)cap * sizeof *e);
+        if (!e)
+            return SP_ERR_NOMEM;
+        l->edge = e;
         l->cap = cap;
     }
+    l->edge[l->count] = *me;
     l->v[l->count++] = *mk;
     return SP_OK;
 }
@@ -84,22 +91,44 @@ static int poly_convex(const sp_mesh *m, int p, sp_vec3 n)
     return 1;
 }
 
-/* The point where edge a-b crosses height y, ends taken in a fixed order. */
-static void crossing(sp_vec3 a, sp_vec3 b, double y, double *x, double *z)
+/* A point of the cut: where it is, its sort key, and the mesh edge it lies
+ * on (va -> vb at parameter t; va == vb for a vertex). */
+typedef struct xz {
+    double x, z, key;
+    int va, vb;
+    double t;
+} xz;
+
+/* The point where edge a-b (vertex indices ia, ib) crosses height y, ends
+ * taken in a fixed order so that both faces of a shared edge get the same
+ * bits. */
+static xz crossing(const sp_mesh *m, int ia, int ib, double y)
 {
+    sp_vec3 a = m->vert[ia], b = m->vert[ib];
     if (a.y > b.y || (a.y == b.y && (a.x > b.x || (a.x == b.x && a.z > b.z)))) {
         sp_vec3 t = a;
         a = b;
         b = t;
+        int ti = ia;
+        ia = ib;
+        ib = ti;
     }
     double t = (y - a.y) / (b.y - a.y);
-    *x = a.x + t * (b.x - a.x);
-    *z = a.z + t * (b.z - a.z);
+    return (xz){a.x + t * (b.x - a.x), a.z + t * (b.z - a.z), 0, ia, ib, t};
 }
 
-typedef struct xz {
-    double x, z, key;
-} xz;
+static xz at_vertex(const sp_mesh *m, int v)
+{
+    return (xz){m->vert[v].x, m->vert[v].z, 0, v, v, 0.0};
+}
+
+/* The mask between cut points p and q, and the edges they lie on. */
+static void set_ends(sp_mask *mk, sp_mask_edge *me, const xz *p, const xz *q)
+{
+    mk->x0 = p->x, mk->z0 = p->z, mk->x1 = q->x, mk->z1 = q->z;
+    me->v[0][0] = p->va, me->v[0][1] = p->vb, me->t[0] = p->t;
+    me->v[1][0] = q->va, me->v[1][1] = q->vb, me->t[1] = q->t;
+}
 
 static int cmp_key(const void *pa, const void *pb)
 {
@@ -120,15 +149,16 @@ static sp_status polygon_masks(const sp_mesh *m, int p, const poly_info *pi,
     if (!pt)
         return SP_ERR_NOMEM;
     sp_mask mk = {0, 0, 0, 0, id, object, pi->nx, pi->nz};
+    sp_mask_edge me;
     sp_status st = SP_OK;
     int on = 0, n = 0;
     for (int k = 0; k < c; k++)
         on += fabs(m->vert[ix[k]].y - y) <= eps;
     if (on == c) { /* the face lies in the scanplane */
         for (int k = 0; k < c && !st; k++) {
-            sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
-            mk.x0 = a.x, mk.z0 = a.z, mk.x1 = b.x, mk.z1 = b.z;
-            st = push_mask(out, &mk);
+            xz a = at_vertex(m, ix[k]), b = at_vertex(m, ix[(k + 1) % c]);
+            set_ends(&mk, &me, &a, &b);
+            st = push_mask(out, &mk, &me);
         }
         goto done;
     }
@@ -136,20 +166,21 @@ static sp_status polygon_masks(const sp_mesh *m, int p, const poly_info *pi,
         sp_vec3 a = m->vert[ix[k]], b = m->vert[ix[(k + 1) % c]];
         double sa = a.y - y, sb = b.y - y;
         int za = fabs(sa) <= eps, zb = fabs(sb) <= eps;
+        int ia = ix[k], ib = ix[(k + 1) % c];
         if (pi->convex) {
             if (za)
-                pt[n++] = (xz){a.x, a.z, 0};
+                pt[n++] = at_vertex(m, ia);
             else if (!zb && (sa < 0) != (sb < 0))
-                crossing(a, b, y, &pt[n].x, &pt[n].z), n++;
+                pt[n++] = crossing(m, ia, ib, y);
         } else {
             int ua = za || sa > 0, ub = zb || sb > 0; /* s = 0 counts as above */
             if (ua != ub) {
                 if (za)
-                    pt[n++] = (xz){a.x, a.z, 0};
+                    pt[n++] = at_vertex(m, ia);
                 else if (zb)
-                    pt[n++] = (xz){b.x, b.z, 0};
+                    pt[n++] = at_vertex(m, ib);
                 else
-                    crossing(a, b, y, &pt[n].x, &pt[n].z), n++;
+                    pt[n++] = crossing(m, ia, ib, y);
             }
         }
     }
@@ -166,14 +197,14 @@ static sp_status polygon_masks(const sp_mesh *m, int p, const poly_info *pi,
         pt[k].key = by_x ? pt[k].x : pt[k].z;
     qsort(pt, (size_t)n, sizeof *pt, cmp_key);
     if (pi->convex) {
-        mk.x0 = pt[0].x, mk.z0 = pt[0].z, mk.x1 = pt[n - 1].x, mk.z1 = pt[n - 1].z;
+        set_ends(&mk, &me, &pt[0], &pt[n - 1]);
         if (fabs(mk.x1 - mk.x0) + fabs(mk.z1 - mk.z0) > eps)
-            st = push_mask(out, &mk);
+            st = push_mask(out, &mk, &me);
     } else {
         for (int k = 0; k + 1 < n && !st; k += 2) {
-            mk.x0 = pt[k].x, mk.z0 = pt[k].z, mk.x1 = pt[k + 1].x, mk.z1 = pt[k + 1].z;
+            set_ends(&mk, &me, &pt[k], &pt[k + 1]);
             if (fabs(mk.x1 - mk.x0) + fabs(mk.z1 - mk.z0) > eps)
-                st = push_mask(out, &mk);
+                st = push_mask(out, &mk, &me);
         }
     }
 done:
