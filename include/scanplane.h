@@ -31,9 +31,44 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#ifdef __cplusplus
-extern "C" {
+/*
+ * The public API.  libscanplane is compiled with -fvisibility=hidden: the
+ * shared library exports exactly the functions and variables declared
+ * between SP_BEGIN_DECLS and SP_END_DECLS in the installed headers
+ * (include/scanplane.h, include/scanplane/<stage>.h), with C linkage for
+ * C++ callers.  A new public header wraps its declarations in the pair; a
+ * function declared in a private header (src/) stays internal.  SP_API
+ * exports one declaration outside such a block.  tests/install/
+ * check_exports.py holds the exported symbols equal to the declared ones.
+ */
+#if defined(__GNUC__)
+#define SP_API __attribute__((visibility("default")))
+#define SP_VISIBILITY_PUSH_ _Pragma("GCC visibility push(default)")
+#define SP_VISIBILITY_POP_ _Pragma("GCC visibility pop")
+#else
+#define SP_API
+#define SP_VISIBILITY_PUSH_
+#define SP_VISIBILITY_POP_
 #endif
+#ifdef __cplusplus
+#define SP_BEGIN_DECLS SP_VISIBILITY_PUSH_ extern "C" {
+#define SP_END_DECLS } SP_VISIBILITY_POP_
+#else
+#define SP_BEGIN_DECLS SP_VISIBILITY_PUSH_
+#define SP_END_DECLS SP_VISIBILITY_POP_
+#endif
+
+/* The library's version, as "MAJOR.MINOR.PATCH" (SP_VERSION_STRING when the
+ * program was compiled; sp_version() for the library actually loaded). */
+#define SP_VERSION_MAJOR 0
+#define SP_VERSION_MINOR 1
+#define SP_VERSION_PATCH 0
+#define SP_VERSION_STRING "0.1.0"
+
+SP_BEGIN_DECLS
+
+/* The version of the loaded library, "MAJOR.MINOR.PATCH"; static storage. */
+const char *sp_version(void);
 
 /* ------------------------------------------------------------------ */
 /* Status and context                                                  */
@@ -62,21 +97,64 @@ typedef void (*sp_progress_fn)(void *user, const char *stage, double fraction);
 
 #define SP_ERROR_MAX 1024
 
+typedef struct sp_context sp_context;
+
+/*
+ * Limits on untrusted input (docs/robustness.md).  Model files and YAML/JSON
+ * files are parsed by third-party libraries in a guarded child process
+ * (src/core/guard.h) under the CPU and memory limits below; our own readers
+ * enforce the size limits.  A field <= 0 means its default.  Set from the
+ * command line with --limit KEY=VALUE (the keys are the field names).
+ */
+typedef struct sp_limits {
+    double model_cpu_s;     /* CPU seconds to import one model file (30)       */
+    double model_memory_mb; /* MiB one model import may allocate (4096)        */
+    double yaml_cpu_s;      /* CPU seconds to parse one YAML/JSON file (10)    */
+    double yaml_memory_mb;  /* MiB one YAML/JSON parse may allocate (1024)     */
+    double yaml_file_mb;    /* largest YAML/JSON file, MiB (64)                */
+    double point_line_mb;   /* longest point-file line, MiB (64: about 1.3e6
+                               regions written at full precision)          */
+    double point_count;     /* most points in one point file (2e7, ~3.4 GB) */
+} sp_limits;
+
+/* The defaults above. */
+void sp_limits_default(sp_limits *l);
+/* One limit from text ("model_cpu_s", "30"); SP_ERR_INVALID naming the key
+ * (and suggesting the right spelling) for an unknown key or a value that is
+ * not a positive number. */
+sp_status sp_limits_set(sp_context *ctx, sp_limits *l, const char *key, const char *value);
+/* The value in force for one field (its default when the field is <= 0). */
+double sp_limit(const sp_limits *l, const double *field);
+
+struct sp_guard; /* a kept worker process (src/core/guard.c) */
+
 /*
  * The context: options and the last error.  No global mutable state exists;
  * pass one context per thread of control.  Library code never writes the
  * error from inside a parallel region (errors are gathered and set after).
  */
-typedef struct sp_context {
+struct sp_context {
     int threads;              /* 0: all cores                          */
     sp_backend backend;
     int quiet;                /* nonzero: no progress, no warnings      */
     sp_progress_fn progress;  /* may be NULL                            */
     void *progress_user;
     char error[SP_ERROR_MAX]; /* last error message, "" if none         */
-} sp_context;
+    sp_limits limits;         /* untrusted-input limits (defaults set by
+                                 sp_context_init)                       */
+    struct sp_guard *guard;   /* NULL: each guarded call forks its own
+                                 worker; else a kept one (sp_guard_keep) */
+};
 
 void sp_context_init(sp_context *ctx);
+
+/* Keep one guarded worker process for ctx's guarded calls (model imports,
+ * YAML parses) instead of forking one per call: for programs that load many
+ * files (a fuzzer).  A crashed worker is replaced on the next call.
+ * sp_guard_release ends it (safe when none is kept).  Not for concurrent use
+ * from several threads. */
+sp_status sp_guard_keep(sp_context *ctx);
+void sp_guard_release(sp_context *ctx);
 
 /* Record a formatted message in ctx->error and return s (so that callers can
  * write `return sp_fail(ctx, SP_ERR_PARSE, "%s:%d: ...", ...)`). */
@@ -137,11 +215,20 @@ typedef struct sp_display {
     sp_nyquist nyquist;
 } sp_display;
 
-/* MIT Mark I, 64 lines (the default). */
+/* MIT Mark I, 64 lines, clean fringes (the default = preset "mark1"):
+ * nyquist single_sideband, reference_angle_deg =
+ * sp_display_centred_reference_deg (-9.1024 degrees). */
 void sp_display_default(sp_display *d);
 
-/* Presets: "mark1" (= default), "mark1-192", "mark2". */
+/* Presets: "mark1" (= default), "mark1-192", "mark2": single-sideband with
+ * the band centred (clean views); "mark1-seed", "mark1-192-seed",
+ * "mark2-seed": the same geometry with the seed's rule (nyquist seed,
+ * reference at 0 degrees: what the seed computed; the twin overlaps). */
 sp_status sp_display_preset(sp_context *ctx, sp_display *d, const char *name);
+
+/* The reference angle (degrees) that centres the single-sideband band on
+ * the hologram normal: -asin(lambda / (4 pitch)); 0 if lambda >= 4 pitch. */
+double sp_display_centred_reference_deg(const sp_display *d);
 
 /* Set one key from text, as from --set KEY=VALUE.  Unknown keys and
  * unparsable values are SP_ERR_INVALID naming the key.  The key "preset"
@@ -367,9 +454,7 @@ sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
                           const sp_pointset *ps, float *frame);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 
 /* Stage interfaces, one header each (input -> output in its first comment). */
 #include "scanplane/encode.h"  /* fringe frames -> npy / png / raw + sidecar */
@@ -379,5 +464,6 @@ sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
 #include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
+#include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
 
 #endif /* SCANPLANE_H */

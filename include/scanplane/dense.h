@@ -22,9 +22,7 @@
 #include "scene.h"
 #include "shade.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 /* One dense object in one frame: what population needs to know of it. */
 typedef struct sp_dense_object {
@@ -117,7 +115,5 @@ sp_status sp_dense_backfaces(const sp_display *d, const sp_mesh *m, unsigned cha
 int sp_dense_plane_limit(double qx, double qz, double nx, double nz, double h_lo, double h_hi,
                          sp_extent *out);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

@@ -21,9 +21,7 @@
 #include "../scanplane.h"
 #include "scene.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 /* What lights a surface: I_amb and the scene's point and directional
  * lights (not owned). */
@@ -71,7 +69,7 @@ struct sp_shade_model {
  * surface (N.L <= 0) adds neither term.  k_amb, k_diff, k_spec, n are the
  * material's ambient, diffuse, specular, shininess.
  */
-extern const sp_shade_model sp_shade_phong;
+const sp_shade_model *sp_shade_phong(void);
 
 /* The model a material asks for (today always phong; issue 9 adds the
  * material's `model:` key, blinn_phong and table). */
@@ -119,7 +117,5 @@ double sp_shade_amplitude(double intensity, double gamma, double spacing_mm);
  */
 void sp_shade_view_zone(const sp_display *d, double *x_lo, double *x_hi);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

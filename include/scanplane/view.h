@@ -18,9 +18,7 @@
 
 #include "../scanplane.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+SP_BEGIN_DECLS
 
 typedef struct sp_view_opts {
     double eye_x_mm;   /* pupil centre x (default 0)                        */
@@ -33,15 +31,23 @@ typedef struct sp_view_opts {
     double x_min_mm;   /* focus-plane span of the columns; x_min == x_max:  */
     double x_max_mm;   /* auto (the hologram as seen from the pupil centre,
                           widened by the defocus blur of its edges)          */
-    int virtual_only;  /* nonzero: keep only fringe frequencies
+    int virtual_only;  /* 1: keep only fringe frequencies
                           16 / (samples pitch) < f < 1 / (2 pitch), i.e.
                           light diffracted to sin(alpha) > sin(theta): the
                           virtual-image term when the fringe obeys the
                           single-sideband Nyquist policy; the small guard
                           band removes the aperture-limited zero order
-                          (docs/view.md)                                     */
+                          (docs/view.md).  0: keep all the light (twin,
+                          zero order, aliases).  SP_VIEW_AUTO (the
+                          default): 1 when the display is single-sideband
+                          (the filter then leaves the image alone), 0 for
+                          the seed's rule (where it cannot separate them) */
 } sp_view_opts;
 
+#define SP_VIEW_AUTO (-1)
+
+/* eye (0, viewer distance), focus 0, pupil 3 mm, auto columns and span,
+ * virtual_only SP_VIEW_AUTO. */
 void sp_view_opts_default(sp_view_opts *o);
 
 /* One eye image plus its scale. */
@@ -53,10 +59,17 @@ typedef struct sp_view_image {
     double x_min_mm;     /* column c is centred at                          */
     double x_max_mm;     /*   x_min + (c + 0.5) (x_max - x_min) / cols      */
     double focus_mm, eye_x_mm, eye_z_mm, pupil_mm;
-    int virtual_only;
+    int virtual_only;    /* the filter as applied (0 or 1; AUTO resolved)   */
     int pupil_samples;   /* sampling used (for the record)                  */
     double pupil_step_mm;
     double band_lo, band_hi; /* direction sines propagated to the pupil     */
+    int twin_visible;    /* 1 when the twin image reaches this eye: always
+                            for a seed-rule fringe (its twin shares the
+                            image's band, filtered or not); for a
+                            single-sideband one when unfiltered and the
+                            twin's directions [sin theta - lambda/(2 pitch),
+                            sin theta] meet those from the hologram to the
+                            pupil                                           */
 } sp_view_image;
 
 /* Frees im->data and zeroes *im; accepts NULL or a zeroed struct. */
@@ -119,9 +132,27 @@ sp_status sp_view_sweep(sp_context *ctx, const sp_display *d,
 int sp_view_row_repeat(const sp_display *d, const sp_view_image *im);
 
 /*
+ * Tone mapping of the 8-bit outputs: grey = (I / white)^(1/gamma), clipped
+ * to [0, 1].  The default ("auto", docs/view.md "Tone"): white = the 99th
+ * percentile of the intensities above 1/1000 of the largest (the lit
+ * pixels: one bright speckle or glint does not darken the rest) and gamma
+ * 2.2, so the object shows; a few percent of its brightest speckle clip.
+ * The old linear mapping is white = the maximum, gamma 1.
+ */
+#define SP_VIEW_WHITE_AUTO (-1.0)     /* scale argument: the auto white    */
+#define SP_VIEW_GAMMA_AUTO 2.2        /* gamma of the auto tone            */
+#define SP_VIEW_WHITE_PERCENTILE 99.0 /* of the lit pixels                 */
+#define SP_VIEW_LIT_FRACTION 1e-3     /* lit: above this share of the max   */
+
+/* The auto white over n images (one scale for a whole sweep, so that
+ * brightness compares); 0 for all-black images. */
+double sp_view_auto_white(const sp_view_image *ims, int n);
+
+/*
  * Write im to path by extension: .npy (float32 rows x cols, as computed) or
- * .png (8-bit, intensity / scale, gamma 1/gamma applied, rows repeated by
- * sp_view_row_repeat); scale <= 0 means the image maximum.  Both also write
+ * .png (8-bit, (intensity / scale)^(1/gamma), rows repeated by
+ * sp_view_row_repeat); scale SP_VIEW_WHITE_AUTO (any negative value) means
+ * sp_view_auto_white, 0 the image maximum (linear).  Both also write
  * the sidecar <stem>.json (scale, source, display; see docs/view.md).
  * Atomic: nothing that looks complete is left on failure.
  */
@@ -131,14 +162,13 @@ sp_status sp_view_write(sp_context *ctx, const sp_display *d,
 
 /*
  * An animated GIF (looping, NETSCAPE2.0) of n images of equal size, 8-bit
- * grey, one common scale (the largest maximum; scale <= 0) and gamma, each
- * frame shown delay_cs hundredths of a second.  Atomic.
+ * grey, one common scale (SP_VIEW_WHITE_AUTO: the auto white over all
+ * frames; 0: the largest maximum) and gamma, each frame shown delay_cs
+ * hundredths of a second.  Atomic.
  */
 sp_status sp_view_write_gif(sp_context *ctx, const sp_display *d,
                             const sp_view_image *ims, int n, const char *path,
                             double scale, double gamma, int delay_cs);
 
-#ifdef __cplusplus
-}
-#endif
+SP_END_DECLS
 #endif

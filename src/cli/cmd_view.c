@@ -1,6 +1,7 @@
 /* cmd_view.c -- `scanplane view`: simulated eye views of a fringe file
  * (one view, an eye sweep across the view zone, or a focus sweep). */
 #include "cli/cli.h"
+#include "core/suggest.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -11,14 +12,16 @@ static const char HELP[] =
     "Simulate what an eye sees when the fringe file FRINGE (.npy, .png or .raw with\n"
     "its sidecar, as written by `scanplane fringe`) is lit by its reference wave:\n"
     "exact angular-spectrum propagation of each line to the pupil, a lens focused\n"
-    "on the plane z = FOCUS, one image row per scanplane.  Twin image, zero order\n"
-    "and aliased light are shown unless --virtual-only.\n"
+    "on the plane z = FOCUS, one image row per scanplane.  A single-sideband\n"
+    "fringe (the default display, preset mark1) is shown filtered to the virtual\n"
+    "image alone; a fringe made with the seed's rule (nyquist: seed, e.g. preset\n"
+    "mark1-seed) shows its twin image too, and the view says so.\n"
     "\n"
     "  -o PATH            output, by extension (repeatable; default view.png):\n"
     "                     .npy  float32 intensity, rows = scanplanes, columns =\n"
     "                           points across the focus plane\n"
-    "                     .png  8-bit, normalised to the maximum, rows repeated\n"
-    "                           so the aspect matches the display\n"
+    "                     .png  8-bit (see --tone), rows repeated so the\n"
+    "                           aspect matches the display\n"
     "                     each also writes <stem>.json (x_min_mm, x_max_mm,\n"
     "                     focus_mm, eye_x_mm, eye_z_mm, pupil_mm, ...)\n"
     "  --eye X[,Z]        pupil centre in mm (default 0, viewer_distance_mm)\n"
@@ -32,14 +35,24 @@ static const char HELP[] =
     "  --virtual-only     keep only fringe frequencies f > 16 cycles per line\n"
     "                     (light diffracted to sin a > sin theta): the virtual\n"
     "                     image alone when the fringe used nyquist:\n"
-    "                     single_sideband (no twin, no zero order)\n"
+    "                     single_sideband (no twin, no zero order); the default\n"
+    "                     for such fringes (their sidecar records the display)\n"
+    "  --no-virtual-only  keep all the light: twin, zero order, aliases (the\n"
+    "                     default for nyquist: seed fringes, which the filter\n"
+    "                     cannot separate)\n"
     "  --sweep N          N eyes evenly across the view zone (pupil inside it)\n"
     "  --focus-sweep Z0:Z1:N  N focus depths from Z0 to Z1\n"
     "                     sweeps write <stem>.gif (looping) and <stem>_NNN.png\n"
     "                     frames (+ .json), stem from the first -o (default\n"
     "                     view); each -o FILE.npy adds FILE_NNN.npy frames\n"
     "  --delay CS         GIF frame time, 1/100 s (default 8)\n"
-    "  --gamma G          PNG/GIF tone: (I / max)^(1/G) (default 1: linear)\n"
+    "  --tone auto|linear PNG/GIF grey = (I / white)^(1/gamma):\n"
+    "                     auto (default): white = the 99th percentile of the lit\n"
+    "                       pixels (those above max/1000), gamma 2.2: shows the\n"
+    "                       object; its brightest speckle clips\n"
+    "                     linear: white = the maximum, gamma 1 (the .npy always\n"
+    "                       holds the linear intensities)\n"
+    "  --gamma G          override the tone's gamma\n"
     "%s";
 
 typedef struct view_args {
@@ -51,7 +64,8 @@ typedef struct view_args {
     double fz0, fz1;         /* focus sweep                */
     int fn;
     int delay;
-    double gamma;
+    double gamma;            /* 0: the tone's own          */
+    int linear;              /* --tone linear              */
 } view_args;
 
 static int parse_double(const char *s, double *v)
@@ -91,12 +105,13 @@ static int parse_focus_sweep(const char *s, view_args *v)
 static int view_arg(view_args *v, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];
-    if (!strcmp(a, "--virtual-only")) {
-        v->o.virtual_only = 1;
+    if (!strcmp(a, "--virtual-only") || !strcmp(a, "--no-virtual-only")) {
+        v->o.virtual_only = a[2] != 'n';
         return 1;
     }
     static const char *valued[] = {"-o", "--eye", "--focus", "--pupil", "--columns",
-                                   "--span", "--sweep", "--focus-sweep", "--delay", "--gamma"};
+                                   "--span", "--sweep", "--focus-sweep", "--delay", "--gamma",
+                                   "--tone"};
     int k = -1;
     for (int j = 0; j < (int)(sizeof valued / sizeof *valued); j++)
         if (!strcmp(a, valued[j]))
@@ -135,7 +150,17 @@ static int view_arg(view_args *v, int argc, char **argv, int *i)
     case 6: ok = parse_double(s, &x) && x >= 1 && x <= 10000; v->sweep = (int)x; break;
     case 7: ok = parse_focus_sweep(s, v); break;
     case 8: ok = parse_double(s, &x) && x >= 1 && x <= 65535; v->delay = (int)x; break;
-    default: ok = parse_double(s, &v->gamma) && v->gamma > 0; break;
+    case 9: ok = parse_double(s, &v->gamma) && v->gamma > 0; break;
+    default:
+        if (strcmp(s, "auto") && strcmp(s, "linear")) {
+            static const char *const tones[] = {"auto", "linear", NULL};
+            char hint[160];
+            sp_did_you_mean(s, tones, NULL, hint, sizeof hint);
+            return sp_cli_usage("view", "--tone: unknown tone '%s'%s (auto, linear)", s,
+                                hint), -1;
+        }
+        v->linear = s[0] == 'l';
+        break;
     }
     if (!ok)
         return sp_cli_usage("view", "bad value '%s' for %s", s, a), -1;
@@ -187,6 +212,26 @@ static void output_stem(const view_args *v, char *stem, size_t n)
         *dot = '\0';
 }
 
+/* "Where a twin is present, the viewer says so": once per run. */
+static void note_twin(const sp_cli_common *c, const view_args *v, const sp_view_image *ims,
+                      int n)
+{
+    int twin = 0;
+    for (int i = 0; i < n; i++)
+        twin |= ims[i].twin_visible;
+    if (!twin || (v->o.virtual_only == 1 && c->display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND))
+        return; /* none, or the --virtual-only warning has said it */
+    if (c->display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+        sp_warn(&c->ctx, "view: %s was computed with nyquist: seed (both sidebands): its twin "
+                "image overlaps the virtual image and shows as a ghost of every edge, focused "
+                "in front of the hologram; the default display (preset mark1: single_sideband, "
+                "centred reference) computes fringes whose views show the image alone",
+                v->fringe);
+    else
+        sp_warn(&c->ctx, "view: --no-virtual-only: the twin image reaches %s",
+                n > 1 ? "some of these eyes" : "this eye");
+}
+
 static int run_single(sp_cli_common *c, view_args *v, const float *frame)
 {
     sp_view_image im;
@@ -195,11 +240,13 @@ static int run_single(sp_cli_common *c, view_args *v, const float *frame)
         sp_view_image_free(&im);
         return sp_cli_error(ctx);
     }
+    note_twin(c, v, &im, 1);
     if (!v->nout)
         v->out[v->nout++] = "view.png";
     int rc = 0;
     for (int k = 0; !rc && k < v->nout; k++) {
-        if (sp_view_write(ctx, &c->display, &im, v->out[k], 0, v->gamma, v->fringe))
+        if (sp_view_write(ctx, &c->display, &im, v->out[k], v->linear ? 0 : SP_VIEW_WHITE_AUTO,
+                          v->gamma, v->fringe))
             rc = sp_cli_error(ctx);
         else if (!ctx->quiet)
             fprintf(stderr, "wrote %s\n", v->out[k]);
@@ -225,10 +272,14 @@ static int run_sweep(sp_cli_common *c, view_args *v, const float *frame)
     int rc = 0;
     if (sp_view_sweep(ctx, &c->display, frame, &v->o, kind, from, to, n, ims))
         rc = sp_cli_error(ctx);
+    else
+        note_twin(c, v, ims, n);
     char stem[4000], path[4096];
     output_stem(v, stem, sizeof stem);
     double scale = 0; /* one scale for all frames, so brightness compares */
-    for (int i = 0; !rc && i < n; i++)
+    if (!rc && !v->linear)
+        scale = sp_view_auto_white(ims, n);
+    for (int i = 0; !rc && v->linear && i < n; i++)
         for (size_t q = 0; q < (size_t)ims[i].rows * ims[i].cols; q++)
             scale = ims[i].data[q] > scale ? ims[i].data[q] : scale;
     for (int i = 0; !rc && i < n; i++) {
@@ -268,10 +319,11 @@ int sp_cmd_view(int argc, char **argv)
     memset(&v, 0, sizeof v);
     sp_view_opts_default(&v.o);
     v.delay = 8;
-    v.gamma = 1.0;
     int r = parse_args(&c, &v, argc, argv);
     if (r >= 0)
         return r;
+    if (!(v.gamma > 0))
+        v.gamma = v.linear ? 1.0 : SP_VIEW_GAMMA_AUTO;
     float *frame = NULL;
     int rows, cols;
     if (sp_fringe_read(&c.ctx, v.fringe, &frame, &rows, &cols, &c.display))
@@ -289,7 +341,7 @@ int sp_cmd_view(int argc, char **argv)
         free(frame);
         return 1;
     }
-    if (v.o.virtual_only && c.display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+    if (v.o.virtual_only == 1 && c.display.nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
         sp_warn(&c.ctx, "view: --virtual-only on a fringe made with nyquist: seed: the twin "
                         "shares the virtual image's band, and eyes at sin a < sin theta "
                         "see nothing");

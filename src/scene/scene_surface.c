@@ -1,7 +1,6 @@
 /*
  * scene_surface.c -- the per-object `surface:` keys of dense objects
- * (docs/dense.md), the scene's point cap, and "did you mean" suggestions
- * for misspelt keys.
+ * (docs/dense.md) and the scene's point cap.
  *
  * The point cap.  A frame may hold at most SP_DENSE_MAX_POINTS dense
  * points.  The loader checks it before anything is allocated for points,
@@ -33,70 +32,6 @@ void sp_surface_default(sp_surface *s)
 }
 
 /* ---------------------------------------------------------------- */
-/* Did you mean                                                      */
-/* ---------------------------------------------------------------- */
-
-/* Levenshtein distance, capped at 99 (names are short). */
-static int edit_distance(const char *a, const char *b)
-{
-    int la = (int)strlen(a), lb = (int)strlen(b);
-    if (la > 63 || lb > 63)
-        return 99;
-    int row[64];
-    for (int j = 0; j <= lb; j++)
-        row[j] = j;
-    for (int i = 1; i <= la; i++) {
-        int diag = row[0];
-        row[0] = i;
-        for (int j = 1; j <= lb; j++) {
-            int up = row[j];
-            int sub = diag + (a[i - 1] != b[j - 1]);
-            int best = up + 1 < row[j - 1] + 1 ? up + 1 : row[j - 1] + 1;
-            row[j] = sub < best ? sub : best;
-            diag = up;
-        }
-    }
-    return row[lb];
-}
-
-const char *sp_closest_name(const char *word, const char *const *names)
-{
-    const char *best = NULL;
-    int bestd = 99, n = (int)strlen(word);
-    for (int i = 0; names[i]; i++) {
-        int d = edit_distance(word, names[i]);
-        /* a key written as the start of the right one ("density") */
-        if (n >= 4 && !strncmp(word, names[i], (size_t)n))
-            d = 1;
-        if (d < bestd)
-            bestd = d, best = names[i];
-    }
-    int limit = n <= 4 ? 1 : n <= 8 ? 2 : 3;
-    return bestd <= limit ? best : NULL;
-}
-
-/* " (did you mean 'x'?)" or "". */
-static const char *did_you_mean(const char *word, const char *const *names, char *buf,
-                                size_t n)
-{
-    const char *c = sp_closest_name(word, names);
-    if (c)
-        snprintf(buf, n, " (did you mean '%s'?)", c);
-    else
-        buf[0] = '\0';
-    return buf;
-}
-
-static void join_names(const char *const *names, char *buf, size_t n)
-{
-    buf[0] = '\0';
-    for (int i = 0; names[i]; i++) {
-        strncat(buf, i ? ", " : "", n - strlen(buf) - 1);
-        strncat(buf, names[i], n - strlen(buf) - 1);
-    }
-}
-
-/* ---------------------------------------------------------------- */
 /* surface:                                                          */
 /* ---------------------------------------------------------------- */
 
@@ -108,7 +43,7 @@ static const char *const surface_keys[] = {"density_per_mm", "phase",  "jitter_m
 static sp_status parse_choice(sp_context *ctx, const char *path, struct fy_node *n,
                               const char *key, const char *const *choices, int *out)
 {
-    char buf[64], hint[96], list[128];
+    char buf[64];
     sp_status s = sp_yaml_text(ctx, path, n, key, buf, sizeof buf);
     if (s)
         return s;
@@ -117,9 +52,7 @@ static sp_status parse_choice(sp_context *ctx, const char *path, struct fy_node 
             *out = i;
             return SP_OK;
         }
-    join_names(choices, list, sizeof list);
-    return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n, "'%s' must be one of %s, not '%s'%s", key,
-                        list, buf, did_you_mean(buf, choices, hint, sizeof hint));
+    return sp_yaml_unknown_value(ctx, path, n, key, buf, choices);
 }
 
 static sp_status parse_bool(sp_context *ctx, const char *path, struct fy_node *n,
@@ -137,26 +70,6 @@ static sp_status parse_bool(sp_context *ctx, const char *path, struct fy_node *n
         }
     return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n, "'%s' must be true or false, not '%s'",
                         key, buf);
-}
-
-static sp_status check_surface_keys(sp_context *ctx, const char *path, struct fy_node *map)
-{
-    void *it = NULL;
-    struct fy_node_pair *p;
-    char key[128], hint[96], list[256];
-    while ((p = fy_node_mapping_iterate(map, &it))) {
-        sp_yaml_key(p, key, sizeof key);
-        int ok = 0;
-        for (int i = 0; surface_keys[i] && !ok; i++)
-            ok = !strcmp(key, surface_keys[i]);
-        if (!ok) {
-            join_names(surface_keys, list, sizeof list);
-            return sp_yaml_fail(ctx, SP_ERR_PARSE, path, fy_node_pair_key(p),
-                                "unknown key '%s' in surface%s; expected one of: %s", key,
-                                did_you_mean(key, surface_keys, hint, sizeof hint), list);
-        }
-    }
-    return SP_OK;
 }
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
@@ -206,11 +119,11 @@ sp_status sp_surface_parse(sp_context *ctx, const char *path, struct fy_node *ma
     if (!map || !fy_node_is_mapping(map))
         return sp_yaml_fail(ctx, SP_ERR_PARSE, path, map,
                             "'surface' must be a mapping (density_per_mm: 10, phase: random, ...)");
-    sp_status s = check_surface_keys(ctx, path, map);
+    sp_status s = sp_yaml_check_keys(ctx, path, map, "surface", surface_keys);
     if (!s)
         s = parse_numbers(ctx, path, map, sf);
     struct fy_node *n;
-    int v;
+    int v = 0;
     if (!s && (n = lookup(map, "phase")) && !(s = parse_choice(ctx, path, n, "phase", phases, &v)))
         sf->random_phase = v == 0;
     if (!s && (n = lookup(map, "normals")) &&

@@ -74,17 +74,19 @@ static sp_shade_terms phong_eval(const sp_shade_model *self, const sp_material *
     return t;
 }
 
-const sp_shade_model sp_shade_phong = {"phong", phong_eval, NULL};
+static const sp_shade_model phong_model = {"phong", phong_eval, NULL};
+
+const sp_shade_model *sp_shade_phong(void) { return &phong_model; }
 
 const sp_shade_model *sp_shade_model_of(const sp_material *m)
 {
     (void)m;
-    return &sp_shade_phong;
+    return &phong_model;
 }
 
 const sp_shade_model *sp_shade_model_find(const char *name)
 {
-    static const sp_shade_model *const models[] = {&sp_shade_phong};
+    static const sp_shade_model *const models[] = {&phong_model};
     for (size_t i = 0; name && i < sizeof models / sizeof models[0]; i++)
         if (!strcmp(name, models[i]->name))
             return models[i];

@@ -70,7 +70,7 @@ TEST(phong_vs_direct)
         sp_vec3 p = v3(10 * sp_test_rand(&s) - 5, 10 * sp_test_rand(&s) - 5, -30);
         sp_vec3 n = rand_unit(&s), v = rand_unit(&s);
         sp_shade_lights L = {0.7, nl, ls};
-        double got = sp_shade_intensity(&sp_shade_phong, &m, &L, p, n, v);
+        double got = sp_shade_intensity(sp_shade_phong(), &m, &L, p, n, v);
         double want = direct_eq21(&m, 0.7, ls, nl, p, n, v);
         double e = fabs(got - want) / (1 + fabs(want));
         worst = e > worst ? e : worst;
@@ -85,23 +85,23 @@ TEST(hand_cases)
     sp_shade_lights L = {1.0, 1, &head};
     sp_vec3 p = v3(0, 0, -30), n = v3(0, 0, 1), v = v3(0, 0, 1);
     /* light, normal and eye aligned: 0.2 + 0.8 (0.7 + 0.3) */
-    CHECK_NEAR(sp_shade_intensity(&sp_shade_phong, &m, &L, p, n, v), 1.0, 1e-15);
-    sp_shade_terms t = sp_shade_phong.eval(&sp_shade_phong, &m, &L, p, n, v);
+    CHECK_NEAR(sp_shade_intensity(sp_shade_phong(), &m, &L, p, n, v), 1.0, 1e-15);
+    sp_shade_terms t = sp_shade_phong()->eval(sp_shade_phong(), &m, &L, p, n, v);
     CHECK_NEAR(t.ambient, 0.2, 1e-15);
     CHECK_NEAR(t.diffuse, 0.56, 1e-15);
     CHECK_NEAR(t.specular, 0.24, 1e-15);
     /* light at 60 degrees in x-z, eye on the mirror direction */
     head.v = v3(sin(M_PI / 3), 0, cos(M_PI / 3));
     v = v3(-sin(M_PI / 3), 0, cos(M_PI / 3));
-    CHECK_NEAR(sp_shade_intensity(&sp_shade_phong, &m, &L, p, n, v), 0.2 + 0.8 * (0.35 + 0.3),
+    CHECK_NEAR(sp_shade_intensity(sp_shade_phong(), &m, &L, p, n, v), 0.2 + 0.8 * (0.35 + 0.3),
                1e-14);
     /* the light behind the surface: ambient only, also no highlight */
     head.v = v3(0, 0, -1);
-    CHECK_NEAR(sp_shade_intensity(&sp_shade_phong, &m, &L, p, n, v3(0, 0, -1)), 0.2, 1e-15);
+    CHECK_NEAR(sp_shade_intensity(sp_shade_phong(), &m, &L, p, n, v3(0, 0, -1)), 0.2, 1e-15);
     /* a point light 10 mm straight in front: no fall-off with distance */
     sp_light pt = {SP_LIGHT_POINT, {0, 0, -20}, 0.5};
     sp_shade_lights P = {0.0, 1, &pt};
-    CHECK_NEAR(sp_shade_intensity(&sp_shade_phong, &m, &P, p, n, v3(0, 0, 1)), 0.5, 1e-15);
+    CHECK_NEAR(sp_shade_intensity(sp_shade_phong(), &m, &P, p, n, v3(0, 0, 1)), 0.5, 1e-15);
 }
 
 TEST(two_sided)
@@ -137,10 +137,10 @@ TEST(amplitude_normalisation)
 
 TEST(models_and_zone)
 {
-    CHECK(sp_shade_model_find("phong") == &sp_shade_phong);
+    CHECK(sp_shade_model_find("phong") == sp_shade_phong());
     CHECK(sp_shade_model_find("phongg") == NULL && sp_shade_model_find(NULL) == NULL);
     sp_material m = {0.2, 0.7, 0.3, 20, {1, 1, 1}};
-    CHECK(sp_shade_model_of(&m) == &sp_shade_phong);
+    CHECK(sp_shade_model_of(&m) == sp_shade_phong());
     sp_display d;
     sp_display_default(&d);
     d.nyquist = SP_NYQUIST_SEED;
