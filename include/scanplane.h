@@ -465,5 +465,6 @@ SP_END_DECLS
 #include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
+#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 
 #endif /* SCANPLANE_H */
