@@ -35,14 +35,16 @@ cc=${CC:-cc}
 # shellcheck disable=SC2046
 $cc -std=c11 -Wall -Werror examples/link/example.c -o "$work/example-pc" \
     $(pkg-config --cflags --libs scanplane) -lm -Wl,-rpath,"$libdir"
-ldd "$work/example-pc" | grep -q "$libdir/libscanplane.so.0" ||
+# (ldd's output is read whole: grep -q could stop it early, failing the pipe)
+loads() { local deps; deps=$(ldd "$1"); grep -q "$2" <<<"$deps"; }
+loads "$work/example-pc" "$libdir/libscanplane.so.0" ||
   fail "example-pc does not load $libdir/libscanplane.so.0"
 "$work/example-pc" >/dev/null || fail "example-pc"
 static_libs=$(pkg-config --static --libs scanplane | sed 's/-lscanplane\b//')
 # shellcheck disable=SC2086
 $cc -std=c11 -Wall -Werror examples/link/example.c -o "$work/example-pc-static" \
     $(pkg-config --cflags scanplane) "$libdir/libscanplane.a" $static_libs -lm
-! ldd "$work/example-pc-static" | grep -q libscanplane ||
+! loads "$work/example-pc-static" libscanplane ||
   fail "example-pc-static still loads libscanplane.so"
 "$work/example-pc-static" >/dev/null || fail "example-pc-static"
 say "pkg-config: shared and static example programs ok"
@@ -51,7 +53,7 @@ say "pkg-config: shared and static example programs ok"
 cmake -S examples/link -B "$work/cmake" -DCMAKE_PREFIX_PATH="$prefix" \
       -DREQUIRE_STATIC=ON >/dev/null
 cmake --build "$work/cmake" >/dev/null
-ldd "$work/cmake/example" | grep -q "$libdir/libscanplane.so.0" ||
+loads "$work/cmake/example" "$libdir/libscanplane.so.0" ||
   fail "find_package example does not load $libdir/libscanplane.so.0"
 "$work/cmake/example" >/dev/null || fail "find_package example (shared)"
 "$work/cmake/example_static" >/dev/null || fail "find_package example (static)"
@@ -72,11 +74,13 @@ esac
 say "Python package under $pydir ok"
 
 # 4. The program and its manual page.
-"$prefix/bin/scanplane" --version | grep -q '^scanplane ' || fail "scanplane --version"
+version=$("$prefix/bin/scanplane" --version)
+[[ "$version" == "scanplane "* ]] || fail "scanplane --version said: $version"
 man1=$(find "$prefix" -path '*/man1/scanplane.1')
 [ -n "$man1" ] || fail "no man1/scanplane.1 under $prefix"
 if command -v groff >/dev/null 2>&1; then
-  groff -man -Tutf8 -P-c -P-b -P-u "$man1" 2>/dev/null | grep -q 'scanplane help VERB' ||
+  page=$(groff -man -Tutf8 -P-c -P-b -P-u "$man1" 2>/dev/null)
+  grep -q 'scanplane help VERB' <<<"$page" ||
     fail "$man1 does not format"
 fi
 say "installed tree under $prefix ok"
