@@ -77,11 +77,12 @@ typedef struct sp_occlude_opts {
                               hash of (seed, scanplane, index): reproducible
                               and thread-count independent.  0: phase 0.     */
     unsigned long long seed; /* phase seed (default 1)                       */
-    int accelerate;        /* 1 (default): masks sorted by depth, masks
-                              outside the point's cone skipped, early exit
-                              when a point is fully occluded.  0: the plain
-                              all-pairs loop (same output; for checking and
-                              benchmarks).                                   */
+    int accelerate;        /* 1 (default): the exact hierarchical path
+                              (occlude_fast.c, docs/occlude.md): a tree of
+                              each scanplane's masks walked once per group
+                              of nearby points.  0: the plain all-pairs loop,
+                              every point against every mask (the reference;
+                              identical output).                              */
 } sp_occlude_opts;
 
 void sp_occlude_opts_default(sp_occlude_opts *o);
@@ -96,6 +97,10 @@ typedef struct sp_occlude_stats {
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */
+    size_t nodes;          /* fast path: mask-tree nodes visited (per group)  */
+    size_t groups;         /* fast path: point groups walked                  */
+    size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
+                              all threads (the output point set excluded)    */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */
@@ -159,9 +164,12 @@ int sp_mask_shadow(double px, double pz, const sp_mask *m, double h_lo,
                    double h_hi, double eps, double *s0, double *s1);
 
 /*
- * Stage 5 for one emitter: union of the shadows of masks[0..n-1] (own
- * polygons skipped) into *occluded (cleared first; caller owns it).  The
- * plain all-pairs loop.  Returns SP_ERR_NOMEM on allocation failure.
+ * Stage 5 for one emitter: its occluded list -- the union of the shadows of
+ * masks[0..n-1] (own polygons skipped), seen from e's source ((x, z), or a
+ * facet's centre), and, when e->nregions >= 0, of the parts of the hologram
+ * outside e's input regions -- into *occluded (cleared first; caller owns
+ * it), merged within merge_tol_mm.  The plain all-pairs loop.  Returns
+ * SP_ERR_NOMEM on allocation failure.
  */
 sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
                            const sp_mask *masks, int n,
@@ -170,8 +178,18 @@ sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
 /*
  * Stages 5-7 for all lines: pts (from stages 1-2) against masks -> *out
  * (initialised by the call; free with sp_pointset_free) holding the visible
- * points, each with nregions >= 1 visible regions within its contribution
- * range (sp_emitter_range).  Parallel over scanplanes.  stats may be NULL.
+ * points in their input order, each a copy of its input emitter with
+ * nregions >= 1 visible regions within its visibility span (the hologram,
+ * or with range_only its contribution range, sp_emitter_range).
+ * Input regions: an emitter with nregions >= 0 brings its visibility before
+ * occlusion; its output regions are those regions minus the shadows (the
+ * hologram outside them counts as occluded; nregions 0 drops it); -1 means
+ * the whole line.  A facet is projected from its centre.  Own polygons
+ * (polygon[0], polygon[1]) never occlude.  o->accelerate picks the fast
+ * path or the all-pairs loop; both give the same output.  Parallel over
+ * scanplanes (and within a scanplane when there are few); the output does
+ * not depend on the thread count.  Regions live in out's per-line arenas.
+ * stats may be NULL; its counts are added to.
  */
 sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
                            const sp_pointset *pts, const sp_maskset *masks,

@@ -7,8 +7,8 @@
  *   - a procedural scene of 120 boxes (720 polygons, several thousand
  *     points: the size of the seed's Enterprise).
  * Stages 1-4 (slicing) are timed once; stages 5-7 (occlusion) with the
- * accelerated loop (masks sorted by depth, cone test, early exit) and with the plain
- * all-pairs loop, which must agree (same points, regions within 1e-9 mm);
+ * fast hierarchical path (occlude_fast.c) and with the plain all-pairs
+ * loop, which must agree (same points, regions within 1e-9 mm);
  * the ratio of their times is printed.  A first untimed run warms the
  * thread pool.
  */
@@ -109,7 +109,7 @@ static int bench_one(sp_context *ctx, const char *name, const sp_display *d,
            "  slicing (stages 1-4) %7.2f ms\n",
            name, npolys, sp_pointset_count(&pts) / lines, sa.points_out / lines, nm / lines,
            1e3 * tslice);
-    printf("  %-16s occlusion (stages 5-7): depth-sorted %8.2f ms (%.3g point-mask tests)"
+    printf("  %-16s occlusion (stages 5-7): fast %8.2f ms (%.3g point-mask tests)"
            "  all-pairs %8.2f ms (%.3g tests)  speed-up %.2fx  %s\n",
            "", 1e3 * ta, (double)sa.tests, 1e3 * tb, (double)sb.tests, tb / ta,
            agree ? "outputs agree" : "OUTPUTS DIFFER");

@@ -32,13 +32,20 @@
  * the fringe engine uses: points hidden there are dropped too, and the
  * fringe is the same.
  *
- * Acceleration (opts.accelerate): masks of a line are sorted by their
- * nearest depth (max z, clipped to 0), so the loop for a point stops at the
- * first mask wholly behind it; masks wholly outside the cone from the point
- * through its visibility span are skipped (their shadows miss it); and
- * the loop stops as soon as the point is fully occluded.  The plain
- * all-pairs loop is sp_occlude_point; both give the same output.
+ * Input regions (the "occlusion input regions" contract): an emitter with
+ * nregions >= 0 arrives with its visibility before occlusion (e.g. the
+ * polygon-plane limit of a dense surface point); the hologram outside those
+ * regions is inserted into its occluded list first, so the output is its
+ * input regions minus the shadows, by the same drop and merge rules.
+ * nregions -1 means the whole line.  A facet (SP_EMIT_FACET) is projected
+ * from its centre ((x + x2)/2, (z + z2)/2).
+ *
+ * This file is the plain all-pairs loop (opts.accelerate = 0,
+ * sp_occlude_point): every point against every mask of its scanplane.  The
+ * default (accelerate = 1) is the hierarchical exact path of
+ * occlude_fast.c, which gives the same output without visiting every mask.
  */
+#include "occlude/occlude_internal.h"
 #include "scanplane.h"
 
 #include <math.h>
@@ -70,10 +77,11 @@ void sp_occlude_opts_default(sp_occlude_opts *o)
 
 static int usable(const sp_display *d, const sp_occlude_opts *o, const sp_emitter *e)
 {
-    double lo, hi;
-    if (!(e->z < o->z_max_mm) || !(e->z < 0) || e->z < o->z_min_mm)
+    double lo, hi, x, z;
+    occ_source(e, &x, &z);
+    if (!(z < o->z_max_mm) || !(z < 0) || z < o->z_min_mm)
         return 0;
-    if (e->x < o->x_min_mm || e->x > o->x_max_mm)
+    if (x < o->x_min_mm || x > o->x_max_mm)
         return 0;
     return sp_emitter_range(d, e, &lo, &hi);
 }
@@ -104,83 +112,55 @@ sp_status sp_occlude_cull(sp_context *ctx, const sp_display *d,
 /* Stage 5: the shadow of one mask                                      */
 /* ------------------------------------------------------------------ */
 
-static double project(double px, double pz, double qx, double qz)
-{
-    return px + (qx - px) * (-pz) / (qz - pz);
-}
-
 int sp_mask_shadow(double px, double pz, const sp_mask *m, double h_lo,
                    double h_hi, double eps, double *s0, double *s1)
 {
-    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
-    if (az <= pz && bz <= pz)
-        return 0; /* case 1 first: the cheapest rejection */
-    double len = sqrt((bx - ax) * (bx - ax) + (bz - az) * (bz - az));
-    if (!(len > eps))
-        return 0; /* degenerate */
-    if (fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)
-        return 0; /* collinear */
-    if (az > 0 && bz > 0)
-        return 0; /* wholly in front of the hologram plane */
-    if (az > 0 || bz > 0) { /* clip at z = 0 */
-        double t = az / (az - bz), cx = ax + t * (bx - ax);
-        if (az > 0)
-            ax = cx, az = 0;
-        else
-            bx = cx, bz = 0;
-    }
-    double lo, hi;
-    if (az <= pz && bz <= pz) {
-        return 0; /* case 1: behind the point */
-    } else if (az > pz && bz > pz) { /* case 2: between point and hologram */
-        lo = project(px, pz, ax, az);
-        hi = project(px, pz, bx, bz);
-        if (lo > hi) {
-            double t = lo;
-            lo = hi;
-            hi = t;
-        }
-    } else { /* cases 3 and 4: one end in front (F), one at or behind (K) */
-        double fx = az > pz ? ax : bx, fz = az > pz ? az : bz;
-        double kx = az > pz ? bx : ax, kz = az > pz ? bz : az;
-        double cx = kz == pz ? kx : fx + (fz - pz) / (fz - kz) * (kx - fx);
-        double f = project(px, pz, fx, fz);
-        if (cx > px)
-            lo = f, hi = HUGE_VAL;
-        else if (cx < px)
-            lo = -HUGE_VAL, hi = f;
-        else
-            return 0; /* through P: collinear after all */
-    }
-    if (lo < h_lo)
-        lo = h_lo;
-    if (hi > h_hi)
-        hi = h_hi;
-    if (!(hi > lo))
-        return 0;
-    *s0 = lo;
-    *s1 = hi;
-    return 1;
+    return occ_shadow(px, pz, m, h_lo, h_hi, eps, s0, s1);
 }
 
-static int own_mask(const sp_emitter *e, const sp_mask *m)
+sp_status occ_insert_input_gaps(const sp_emitter *e, double h0, double h1, double tol,
+                                sp_extent_list *occ, sp_extent_list *scratch)
 {
-    return m->polygon >= 0 && (m->polygon == e->polygon[0] || m->polygon == e->polygon[1]);
+    if (e->nregions < 0)
+        return SP_OK;
+    sp_extents_clear(scratch);
+    for (int r = 0; r < e->nregions; r++)
+        if (sp_extents_insert(scratch, e->regions[r].start, e->regions[r].end, 0))
+            return SP_ERR_NOMEM;
+    double x = h0; /* the gaps between the regions, within [h0, h1] */
+    for (int r = 0; r <= scratch->count && x < h1; r++) {
+        double a = r < scratch->count ? scratch->v[r].start : h1;
+        if (a > h1)
+            a = h1;
+        if (a > x && sp_extents_insert(occ, x, a, tol))
+            return SP_ERR_NOMEM;
+        if (r < scratch->count && scratch->v[r].end > x)
+            x = scratch->v[r].end;
+    }
+    return SP_OK;
 }
 
 sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
                            const sp_mask *masks, int n,
                            const sp_occlude_opts *o, sp_extent_list *occluded)
 {
-    double h0, h1, s0, s1;
+    double h0, h1, s0, s1, px, pz;
     sp_display_extent(d, &h0, &h1);
+    occ_source(e, &px, &pz);
     sp_extents_clear(occluded);
     for (int k = 0; k < n; k++) {
-        if (own_mask(e, &masks[k]))
+        if (occ_own_mask(e, &masks[k]))
             continue;
-        if (sp_mask_shadow(e->x, e->z, &masks[k], h0, h1, o->geom_eps_mm, &s0, &s1) &&
+        if (occ_shadow(px, pz, &masks[k], h0, h1, o->geom_eps_mm, &s0, &s1) &&
             sp_extents_insert(occluded, s0, s1, o->merge_tol_mm))
             return SP_ERR_NOMEM;
+    }
+    if (e->nregions >= 0) {
+        sp_extent_list gaps;
+        sp_extents_init(&gaps);
+        sp_status st = occ_insert_input_gaps(e, h0, h1, o->merge_tol_mm, occluded, &gaps);
+        sp_extents_free(&gaps);
+        return st;
     }
     return SP_OK;
 }
@@ -189,91 +169,42 @@ sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
 /* Stages 5-7 per scanplane                                            */
 /* ------------------------------------------------------------------ */
 
-/* 1 when one extent of l holds [lo, hi] within tol (binary search for the
- * last extent starting at or before lo + tol). */
-static int covers(const sp_extent_list *l, double lo, double hi, double tol)
+/* The last extent starting at or before x (binary search); -1 if none. */
+static int last_starting_by(const sp_extent_list *l, double x)
 {
     int a = 0, b = l->count;
     while (a < b) {
         int mid = (a + b) / 2;
-        if (l->v[mid].start <= lo + tol)
+        if (l->v[mid].start <= x)
             a = mid + 1;
         else
             b = mid;
     }
-    return a > 0 && l->v[a - 1].end >= hi - tol;
+    return a - 1;
 }
 
-typedef struct sorted_mask {
-    sp_mask m;
-    double zmax; /* nearest depth of the mask, clipped to the hologram plane */
-} sorted_mask;
-
-static int cmp_zmax_desc(const void *pa, const void *pb)
+int occ_covers(const sp_extent_list *l, double lo, double hi, double tol)
 {
-    const sorted_mask *a = pa, *b = pb;
-    return a->zmax > b->zmax ? -1 : a->zmax < b->zmax;
+    int k = last_starting_by(l, lo + tol);
+    return k >= 0 && l->v[k].end >= hi - tol;
 }
 
-typedef struct line_counts {
-    size_t dropped, out, tests, shadows;
-} line_counts;
-
-/* Occluded list of e against depth-sorted masks, stopping early. */
-static sp_status occlude_sorted(const sp_display *d, const sp_emitter *e,
-                                const sorted_mask *sm, int n, double lo,
-                                double hi, const sp_occlude_opts *o,
-                                sp_extent_list *occ, line_counts *c)
+int occ_contains(const sp_extent_list *l, double lo, double hi)
 {
-    double h0, h1, s0, s1;
-    sp_display_extent(d, &h0, &h1);
-    sp_extents_clear(occ);
-    /* The cone from P through the ends of its visibility span: rays
-     * d_lo = (lo - px, -pz), d_hi = (hi - px, -pz).  A mask with both ends
-     * strictly left of the d_lo line or right of the d_hi line misses the
-     * cone, so its shadow misses [lo, hi]: skipped (exact, no tolerance
-     * needed: a mask touching a boundary ray is kept). */
-    double lx = lo - e->x, hx = hi - e->x, dz = -e->z;
-    for (int k = 0; k < n && sm[k].zmax > e->z; k++) {
-        const sp_mask *m = &sm[k].m;
-        double ux0 = m->x0 - e->x, uz0 = m->z0 - e->z, ux1 = m->x1 - e->x, uz1 = m->z1 - e->z;
-        if ((lx * uz0 - dz * ux0 > 0 && lx * uz1 - dz * ux1 > 0) ||
-            (hx * uz0 - dz * ux0 < 0 && hx * uz1 - dz * ux1 < 0))
-            continue;
-        c->tests++;
-        if (own_mask(e, &sm[k].m) ||
-            !sp_mask_shadow(e->x, e->z, &sm[k].m, h0, h1, o->geom_eps_mm, &s0, &s1))
-            continue;
-        c->shadows++;
-        if (sp_extents_insert(occ, s0, s1, o->merge_tol_mm))
-            return SP_ERR_NOMEM;
-        if (covers(occ, lo, hi, o->merge_tol_mm))
-            break; /* fully occluded: nothing more can change the verdict */
-    }
-    return SP_OK;
+    int k = last_starting_by(l, lo);
+    return k >= 0 && l->v[k].end >= hi;
 }
 
+/* The all-pairs loop over one line. */
 static sp_status occlude_line(const sp_display *d, const sp_line *pts,
                               const sp_mask_line *ml, const sp_occlude_opts *o,
-                              sp_pointset *out, int j, line_counts *c)
+                              sp_pointset *out, int j, occ_counts *c)
 {
     sp_status st = SP_OK;
     sp_extent_list occ, vis;
     sp_extents_init(&occ);
     sp_extents_init(&vis);
     int nm = ml ? ml->count : 0;
-    sorted_mask *sm = NULL;
-    if (o->accelerate && nm > 0) {
-        sm = malloc((size_t)nm * sizeof *sm);
-        if (!sm)
-            return SP_ERR_NOMEM;
-        for (int k = 0; k < nm; k++) {
-            sm[k].m = ml->v[k];
-            double z = fmax(ml->v[k].z0, ml->v[k].z1);
-            sm[k].zmax = z > 0 ? 0 : z;
-        }
-        qsort(sm, (size_t)nm, sizeof *sm, cmp_zmax_desc);
-    }
     for (int i = 0; i < pts->count && !st; i++) {
         const sp_emitter *e = &pts->pts[i];
         double lo, hi;
@@ -283,15 +214,10 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
         }
         if (!o->range_only) /* the seed's span: the whole hologram */
             sp_display_extent(d, &lo, &hi);
-        if (sm) {
-            st = occlude_sorted(d, e, sm, nm, lo, hi, o, &occ, c);
-        } else {
-            c->tests += (size_t)nm;
-            st = sp_occlude_point(d, e, nm ? ml->v : NULL, nm, o, &occ);
-        }
-        if (st)
+        c->tests += (size_t)nm;
+        if ((st = sp_occlude_point(d, e, nm ? ml->v : NULL, nm, o, &occ)))
             break;
-        if (covers(&occ, lo, hi, o->merge_tol_mm)) { /* stage 6 */
+        if (occ_covers(&occ, lo, hi, o->merge_tol_mm)) { /* stage 6 */
             c->dropped++;
             continue;
         }
@@ -308,25 +234,17 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
             break;
         c->out++;
     }
-    free(sm);
     sp_extents_free(&occ);
     sp_extents_free(&vis);
     return st;
 }
 
-sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
-                           const sp_pointset *pts, const sp_maskset *masks,
-                           const sp_occlude_opts *o, sp_pointset *out,
-                           sp_occlude_stats *stats)
+/* All lines with the all-pairs loop, in parallel over lines. */
+static sp_status all_pairs_lines(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
+                                 const sp_maskset *masks, const sp_occlude_opts *o,
+                                 sp_pointset *out, occ_counts *c)
 {
     int nl = pts->nlines;
-    if (sp_pointset_init(out, nl > d->scanplanes ? nl : d->scanplanes))
-        return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
-    line_counts *c = calloc((size_t)(nl > 0 ? nl : 1), sizeof *c);
-    if (!c) {
-        sp_pointset_free(out);
-        return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
-    }
     /* Threads only pay off beyond ~1e5 point-mask pairs (a wake-up of the
      * pool costs more than the tumbling cubes' whole occlusion). */
     double work = 0;
@@ -354,16 +272,39 @@ sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
 #endif
             sp_progress(ctx, "occlude", (double)now / nl);
     }
-    if (!failed && stats) {
+    return failed ? SP_ERR_NOMEM : SP_OK;
+}
+
+sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
+                           const sp_pointset *pts, const sp_maskset *masks,
+                           const sp_occlude_opts *o, sp_pointset *out,
+                           sp_occlude_stats *stats)
+{
+    int nl = pts->nlines;
+    if (sp_pointset_init(out, nl > d->scanplanes ? nl : d->scanplanes))
+        return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
+    occ_counts *c = calloc((size_t)(nl > 0 ? nl : 1), sizeof *c);
+    if (!c) {
+        sp_pointset_free(out);
+        return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
+    }
+    size_t scratch = 0;
+    sp_status st = o->accelerate ? occ_lines_fast(ctx, d, pts, masks, o, out, c, &scratch)
+                                 : all_pairs_lines(ctx, d, pts, masks, o, out, c);
+    if (!st && stats) {
         for (int j = 0; j < nl; j++) {
             stats->points_dropped += c[j].dropped;
             stats->points_out += c[j].out;
             stats->tests += c[j].tests;
             stats->shadows += c[j].shadows;
+            stats->nodes += c[j].nodes;
+            stats->groups += c[j].groups;
         }
+        if (scratch > stats->scratch_bytes)
+            stats->scratch_bytes = scratch;
     }
     free(c);
-    if (failed) {
+    if (st) {
         sp_pointset_free(out);
         return sp_fail(ctx, SP_ERR_NOMEM, "occlusion: out of memory");
     }

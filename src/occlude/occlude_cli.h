@@ -20,7 +20,8 @@
     "  --z-min MM, --z-max MM, --x-min MM, --x-max MM\n"                           \
     "                     cull points outside these limits (defaults: none;\n"     \
     "                     z-max <= 0, points at z >= 0 are always culled)\n"       \
-    "  --all-pairs        plain all-pairs occlusion (no depth sort; same result)\n"   \
+    "  --all-pairs        the reference all-pairs occlusion loop (every point\n"   \
+    "                     against every mask; same result, slower)\n"            \
     "  --range-only       judge visibility over each point's Nyquist range only,\n"  \
     "                     not the whole hologram (fewer points, same fringe)\n"
 

@@ -1,0 +1,908 @@
+/*
+ * occlude_fast.c -- exact occlusion that is not points x masks: the same
+ * visible regions as the all-pairs loop (sp_occlude_point, occlude.c) for
+ * every emitter, from a per-scanplane hierarchy of the masks queried once
+ * per group of nearby points.  The seed (§5.2.3) abandoned exact occlusion
+ * of dense points as O(n^2) and named an "adapted Z-buffer" as future work
+ * (§7.3); this is a hierarchical, conservative-then-exact version of it.
+ *
+ * Geometry (as in occlude.c).  A point P = (px, pz), pz < 0, sees hologram
+ * position h unless the segment P-(h, 0) crosses a mask of another polygon;
+ * a mask A-B in front of P (both ends z > pz, z <= 0) shadows the interval
+ * between proj(A) and proj(B), proj(Q) = px + (Q.x - px)(-pz)/(Q.z - pz).
+ * The all-pairs answer is the union of all shadows, closed over gaps of at
+ * most merge_tol (sp_extents_insert): call it U(P).  U(P) does not depend
+ * on the order of insertion, so any procedure that inserts
+ *   (a) the exact shadows (sp_mask_shadow) of a subset of the masks, and
+ *   (b) intervals known to lie inside U(P),
+ * and skips only masks whose shadow lies inside what it has inserted, ends
+ * with exactly U(P): the same extent list, so the same drop decision and
+ * the same visible regions, bit for bit.
+ *
+ * Structure (occlude_tree.c).  The masks of a scanplane are linked into
+ * chains (masks sharing an end bit for bit, as the faces of a mesh do),
+ * each chain gets a balanced tree in chain order, and the chains a median
+ * split tree above them: 2M - 1 nodes for M masks, each with its bounding
+ * box.
+ *
+ * Two facts make the hierarchy useful:
+ *   1. Bound.  For a box of masks and a box of points, the union over both
+ *      of proj is attained at corners (proj is monotone in each coordinate
+ *      once the sign of Q.x - px is fixed), so two divisions bound the
+ *      shadows of all masks of a node from all points of a group
+ *      (shadow_bound; a box reaching behind a point gives a half-line or
+ *      the whole line).
+ *   2. Chains.  Consecutive masks of a chain share their end, so when all
+ *      of them are in front of P their shadows [p_i, p_{i+1}] abut and
+ *      their union is the interval between any two of its projected
+ *      vertices.  The one exception is sp_mask_shadow's collinear rule: a
+ *      mask whose line passes within geom_eps of P casts nothing.  Such a
+ *      mask subtends at most eps len / g^2 radians from P when the node
+ *      lies g in front of P, so all of a node's exceptions together cut at
+ *      most B = 1.05 (eps L + 1e-13 n)(a_max^2 + D^2)/(a_min g^2) mm out of
+ *      the union within the window (L its total length, n its masks, a the
+ *      depth of the points, D the widest lateral offset to the window).
+ *      With B <= merge_tol / 4 every interior cut is closed again by the
+ *      merge, and the interval between the projections of the node's four
+ *      representative vertices, shrunk by B and a rounding margin, lies in
+ *      U(P) for every P of the group (aggregate()).
+ *
+ * Query, per group of up to 32 points within 0.5 mm (consecutive in Morton
+ * order, at most 8 own polygons): a depth-first walk from the root, nearer
+ * boxes first, keeps a list C of intervals certain for every point of the
+ * group (the points' common input gaps, then the aggregates of fact 2) and
+ * a list of candidate masks.  A node is skipped when it lies wholly behind
+ * every point, when its bound misses the group's window, or when its bound
+ * lies inside C; a chain node wholly in front of the group that holds none
+ * of the group's own masks adds its aggregate to C; a leaf that survives is
+ * a candidate.  Then each point starts from C plus its own input gaps and
+ * inserts the exact sp_mask_shadow of every candidate that is not its own:
+ * the all-pairs loop restricted to the masks that can change the answer.
+ * In range-only mode the window is the hull of the points' spans widened by
+ * 2 merge_tol: shadows beyond it cannot reach a span through the merge.
+ *
+ * Cost per scanplane: O(M log M) to build; per group O(k log M) nodes
+ * where k is the number of places where the occluders' union has an edge
+ * (silhouettes, the group's own neighbourhood); per point O(c) exact
+ * shadows, c the group's candidates (typically 0-20, against the M masks of
+ * the all-pairs loop).  Fully hidden groups stop as soon as C covers their
+ * spans, so the back halves of closed objects cost O(log M) per group.  The
+ * worst case (every point behind a comb of M gaps) is the output size,
+ * O(N M).  Memory: the tree (about 170 bytes per mask), 40 bytes per point
+ * of the line, and per thread the regions of its points before they are
+ * copied into the output's per-line arena; nothing is allocated per point.
+ *
+ * Measured (scanplane bench, docs/occlude.md): identical output to the
+ * all-pairs loop on every benchmark scene; see the docs for the speed-ups.
+ *
+ * References: the seed, §5.2.3 and §7.3; N. Greene, M. Kass, G. Miller,
+ * "Hierarchical Z-buffer visibility", SIGGRAPH 1993 (conservative
+ * hierarchical culling against an occlusion structure).
+ */
+#include "occlude/occlude_internal.h"
+#include "occlude/occlude_tree.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+enum { GROUP_MAX = 64, GROUP_POLYS = 16 };
+#ifndef GROUP_SIZE_MM
+#define GROUP_SIZE_MM 0.5
+#endif
+
+/* A usable point of the line: its source and its visibility span. */
+typedef struct occ_pt {
+    double px, pz, lo, hi;
+} occ_pt;
+
+typedef struct pt_key {
+    unsigned long long key;
+    int i;
+} pt_key;
+
+typedef struct occ_grp {
+    int first, count; /* keys[first .. first+count-1] */
+} occ_grp;
+
+/* Result of one point: cnt visible regions at rb[off] of thread buf's
+ * buffer, or cnt -1 when dropped. */
+typedef struct occ_res {
+    int cnt, buf;
+    size_t off;
+} occ_res;
+
+/* Per line: built once, then read by every group worker. */
+typedef struct line_ws {
+    occ_tree tree;
+    occ_pt *pt;
+    pt_key *keys;
+    occ_res *res;
+    int cap_pt;
+    occ_grp *grp;
+    int ngrp, nkeys, cap_grp;
+} line_ws;
+
+/* Per thread: reusable scratch. */
+typedef struct thread_ws {
+    int *stack, *cand, *own;
+    double *width; /* of each candidate's bound */
+    int cap_stack, cap_cand, cap_own, cap_width, ncand, nown;
+    sp_extent_list ug, occ, vis, tmp, gaps, common;
+    sp_extent *rb; /* regions of this thread's points, this line */
+    size_t rn, rcap;
+    occ_counts c;
+} thread_ws;
+
+/* The group seen by the walk. */
+typedef struct grp_ctx {
+    double gx0, gz0, gx1, gz1; /* bounding box of the points' sources */
+    double rv[4][2];           /* a rectangle along the group holding
+                                  them (padded), for tight leaf bounds  */
+    double rz1;                /* its greatest z                       */
+    double w0, w1;             /* window on the hologram line         */
+    const int *own;            /* sorted positions of own masks        */
+    int nown;
+    double tol, eps;
+} grp_ctx;
+
+static int grow_ints(int **p, int *cap, int n)
+{
+    if (n <= *cap)
+        return 0;
+    int c = *cap ? *cap : 64;
+    while (c < n) {
+        if (c > (1 << 28))
+            return 1;
+        c *= 2;
+    }
+    int *q = realloc(*p, (size_t)c * sizeof *q);
+    if (!q)
+        return 1;
+    *p = q;
+    *cap = c;
+    return 0;
+}
+
+#define proj occ_project
+
+/* fmin / fmax without the library call (no NaN reaches them). */
+static inline double dmin(double a, double b) { return a < b ? a : b; }
+static inline double dmax(double a, double b) { return a > b ? a : b; }
+
+/* Outward margin for bounds computed at other points than the masks' own
+ * ends (float evaluation of proj is monotone only to a few ulps). */
+static double pad(double v) { return 1e-10 + 1e-12 * fabs(v); }
+
+/* ------------------------------------------------------------------ */
+/* Points and groups                                                   */
+/* ------------------------------------------------------------------ */
+
+static unsigned long long spread(unsigned long long v)
+{
+    v &= 0xffffffffULL;
+    v = (v | v << 16) & 0x0000ffff0000ffffULL;
+    v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+    v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+    v = (v | v << 2) & 0x3333333333333333ULL;
+    v = (v | v << 1) & 0x5555555555555555ULL;
+    return v;
+}
+
+static int cmp_key(const void *pa, const void *pb)
+{
+    const pt_key *a = pa, *b = pb;
+    if (a->key != b->key)
+        return a->key < b->key ? -1 : 1;
+    return a->i - b->i;
+}
+
+static sp_status line_reserve(line_ws *L, int n)
+{
+    if (n <= L->cap_pt)
+        return SP_OK;
+    int c = L->cap_pt ? L->cap_pt : 256;
+    while (c < n) {
+        if (c > (1 << 29))
+            return SP_ERR_NOMEM;
+        c *= 2;
+    }
+    occ_pt *p = realloc(L->pt, (size_t)c * sizeof *p);
+    if (p)
+        L->pt = p;
+    pt_key *k = realloc(L->keys, (size_t)c * sizeof *k);
+    if (k)
+        L->keys = k;
+    occ_res *r = realloc(L->res, (size_t)c * sizeof *r);
+    if (r)
+        L->res = r;
+    occ_grp *g = realloc(L->grp, (size_t)c * sizeof *g);
+    if (g)
+        L->grp = g;
+    if (!p || !k || !r || !g)
+        return SP_ERR_NOMEM;
+    L->cap_pt = L->cap_grp = c;
+    return SP_OK;
+}
+
+/* Spans of the line's points (dropped when empty, as in the all-pairs
+ * loop), then Morton keys of the usable ones, sorted. */
+static sp_status prepare_points(const sp_display *d, const sp_line *pts,
+                                const sp_occlude_opts *o, line_ws *L, occ_counts *c)
+{
+    if (line_reserve(L, pts->count))
+        return SP_ERR_NOMEM;
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
+    L->nkeys = 0;
+    for (int i = 0; i < pts->count; i++) {
+        const sp_emitter *e = &pts->pts[i];
+        occ_pt *p = &L->pt[i];
+        L->res[i] = (occ_res){-1, 0, 0};
+        if (!sp_emitter_range(d, e, &p->lo, &p->hi) || e->nregions == 0) {
+            c->dropped++; /* nregions 0: visible nowhere before occlusion */
+            continue;
+        }
+        if (!o->range_only)
+            sp_display_extent(d, &p->lo, &p->hi);
+        occ_source(e, &p->px, &p->pz);
+        if (!(fabs(p->px) < 1e12 && fabs(p->pz) < 1e12)) { /* never grouped */
+            L->res[i].cnt = -2;
+            continue;
+        }
+        x0 = dmin(x0, p->px), x1 = dmax(x1, p->px);
+        z0 = dmin(z0, p->pz), z1 = dmax(z1, p->pz);
+        L->keys[L->nkeys++] = (pt_key){0, i};
+    }
+    double ext = dmax(x1 - x0, z1 - z0);
+    double s = ext > 0 ? 1048575.0 / ext : 0;
+    for (int k = 0; k < L->nkeys; k++) {
+        const occ_pt *p = &L->pt[L->keys[k].i];
+        unsigned long long qx = (unsigned long long)((p->px - x0) * s);
+        unsigned long long qz = (unsigned long long)((p->pz - z0) * s);
+        L->keys[k].key = spread(qx) | spread(qz) << 1;
+    }
+    if (L->nkeys > 1)
+        qsort(L->keys, (size_t)L->nkeys, sizeof *L->keys, cmp_key);
+    return SP_OK;
+}
+
+static int add_poly(int *polys, int *n, int p)
+{
+    if (p < 0)
+        return 1;
+    for (int k = 0; k < *n; k++)
+        if (polys[k] == p)
+            return 1;
+    if (*n == GROUP_POLYS)
+        return 0;
+    polys[(*n)++] = p;
+    return 1;
+}
+
+/* Greedy groups along the Morton order: at most GROUP_MAX points, a box of
+ * at most GROUP_SIZE_MM, at most GROUP_POLYS own polygons. */
+static void make_groups(const sp_line *pts, line_ws *L)
+{
+    L->ngrp = 0;
+    int k = 0;
+    while (k < L->nkeys) {
+        int polys[GROUP_POLYS], np = 0, n = 0;
+        double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
+        while (k + n < L->nkeys && n < GROUP_MAX) {
+            int i = L->keys[k + n].i;
+            const occ_pt *p = &L->pt[i];
+            double a0 = dmin(x0, p->px), a1 = dmax(x1, p->px);
+            double b0 = dmin(z0, p->pz), b1 = dmax(z1, p->pz);
+            int save = np;
+            if (n > 0 && (a1 - a0 > GROUP_SIZE_MM || b1 - b0 > GROUP_SIZE_MM))
+                break;
+            if (!add_poly(polys, &np, pts->pts[i].polygon[0]) ||
+                !add_poly(polys, &np, pts->pts[i].polygon[1])) {
+                np = save;
+                if (n > 0)
+                    break;
+            }
+            x0 = a0, x1 = a1, z0 = b0, z1 = b1;
+            n++;
+        }
+        L->grp[L->ngrp++] = (occ_grp){k, n};
+        k += n;
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* Group set-up                                                        */
+/* ------------------------------------------------------------------ */
+
+static int cmp_int(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+    return (a > b) - (a < b);
+}
+
+/* out = a intersected with b (both sorted and disjoint). */
+static sp_status intersect(const sp_extent_list *a, const sp_extent_list *b,
+                           sp_extent_list *out)
+{
+    sp_extents_clear(out);
+    int i = 0, j = 0;
+    while (i < a->count && j < b->count) {
+        double s = dmax(a->v[i].start, b->v[j].start), e = dmin(a->v[i].end, b->v[j].end);
+        if (e >= s && sp_extents_insert(out, s, e, 0))
+            return SP_ERR_NOMEM;
+        if (a->v[i].end < b->v[j].end)
+            i++;
+        else
+            j++;
+    }
+    return SP_OK;
+}
+
+/* A rectangle holding the group's sources, along the direction between its
+ * extreme points (dense points on a face lie on a line: a thin one). */
+static void group_rectangle(const line_ws *L, const occ_grp *g, grp_ctx *gc)
+{
+    int by_x = gc->gx1 - gc->gx0 >= gc->gz1 - gc->gz0, a = 0, b = 0;
+    for (int k = 1; k < g->count; k++) {
+        const occ_pt *p = &L->pt[L->keys[g->first + k].i];
+        const occ_pt *pa = &L->pt[L->keys[g->first + a].i], *pb = &L->pt[L->keys[g->first + b].i];
+        if (by_x ? p->px < pa->px : p->pz < pa->pz)
+            a = k;
+        if (by_x ? p->px > pb->px : p->pz > pb->pz)
+            b = k;
+    }
+    const occ_pt *pa = &L->pt[L->keys[g->first + a].i], *pb = &L->pt[L->keys[g->first + b].i];
+    double ux = pb->px - pa->px, uz = pb->pz - pa->pz, len = sqrt(ux * ux + uz * uz);
+    if (!(len > 0))
+        ux = 1, uz = 0, len = 1;
+    ux /= len, uz /= len;
+    double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+    for (int k = 0; k < g->count; k++) {
+        const occ_pt *p = &L->pt[L->keys[g->first + k].i];
+        double dx = p->px - pa->px, dz = p->pz - pa->pz;
+        double u = dx * ux + dz * uz, v = -dx * uz + dz * ux;
+        u0 = dmin(u0, u), u1 = dmax(u1, u), v0 = dmin(v0, v), v1 = dmax(v1, v);
+    }
+    double m = 1e-9 + 1e-12 * (fabs(pa->px) + fabs(pa->pz)); /* rounding of u, v */
+    u0 -= m, u1 += m, v0 -= m, v1 += m;
+    double us[2] = {u0, u1}, vs[2] = {v0, v1};
+    gc->rz1 = -HUGE_VAL;
+    for (int k = 0; k < 4; k++) {
+        double u = us[k & 1], v = vs[k >> 1];
+        gc->rv[k][0] = pa->px + u * ux - v * uz;
+        gc->rv[k][1] = pa->pz + u * uz + v * ux;
+        gc->rz1 = dmax(gc->rz1, gc->rv[k][1]);
+    }
+}
+
+/* Box, window, own masks and common input gaps of group g; w->ug gets the
+ * common gaps (certain for every point of the group). */
+static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp *g,
+                             double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
+                             grp_ctx *gc)
+{
+    double tol = o->merge_tol_mm, lo = HUGE_VAL, hi = -HUGE_VAL;
+    gc->gx0 = gc->gz0 = HUGE_VAL;
+    gc->gx1 = gc->gz1 = -HUGE_VAL;
+    gc->tol = tol;
+    gc->eps = o->geom_eps_mm;
+    int all_regions = 1, polys[2 * GROUP_MAX], np = 0;
+    for (int k = 0; k < g->count; k++) {
+        int i = L->keys[g->first + k].i;
+        const occ_pt *p = &L->pt[i];
+        const sp_emitter *e = &pts->pts[i];
+        gc->gx0 = dmin(gc->gx0, p->px), gc->gx1 = dmax(gc->gx1, p->px);
+        gc->gz0 = dmin(gc->gz0, p->pz), gc->gz1 = dmax(gc->gz1, p->pz);
+        lo = dmin(lo, p->lo), hi = dmax(hi, p->hi);
+        all_regions &= e->nregions >= 0;
+        for (int s = 0; s < 2; s++)
+            if (e->polygon[s] >= 0)
+                polys[np++] = e->polygon[s];
+    }
+    gc->w0 = dmax(lo - 2 * tol, h0);
+    gc->w1 = dmin(hi + 2 * tol, h1);
+    group_rectangle(L, g, gc);
+    w->nown = 0;
+    for (int k = 0; k < np; k++) {
+        int first, n = occ_tree_polygon(&L->tree, polys[k], &first);
+        if (grow_ints(&w->own, &w->cap_own, w->nown + n))
+            return SP_ERR_NOMEM;
+        for (int q = 0; q < n; q++)
+            w->own[w->nown++] = L->tree.pp[first + q].pos;
+    }
+    if (w->nown > 1)
+        qsort(w->own, (size_t)w->nown, sizeof *w->own, cmp_int);
+    gc->own = w->own;
+    gc->nown = w->nown;
+    sp_extents_clear(&w->ug);
+    if (!all_regions)
+        return SP_OK;
+    for (int k = 0; k < g->count; k++) { /* the gaps common to all points */
+        const sp_emitter *e = &pts->pts[L->keys[g->first + k].i];
+        sp_extents_clear(&w->gaps);
+        if (occ_insert_input_gaps(e, h0, h1, tol, &w->gaps, &w->tmp))
+            return SP_ERR_NOMEM;
+        if (k == 0) {
+            for (int r = 0; r < w->gaps.count; r++)
+                if (sp_extents_insert(&w->ug, w->gaps.v[r].start, w->gaps.v[r].end, 0))
+                    return SP_ERR_NOMEM;
+        } else {
+            if (intersect(&w->ug, &w->gaps, &w->common))
+                return SP_ERR_NOMEM;
+            sp_extent_list t = w->ug;
+            w->ug = w->common;
+            w->common = t;
+        }
+        if (w->ug.count == 0)
+            break;
+    }
+    return SP_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* The walk                                                            */
+/* ------------------------------------------------------------------ */
+
+/* For a leaf wholly in front of the group's rectangle: the hull of the
+ * projections of its two ends from the rectangle's four corners (proj is
+ * quasi-linear in P and in Q -- its level sets are lines through the other
+ * point -- so over two convex sets its extremes are at their vertices). */
+static void leaf_bound(const sp_mask *m, const grp_ctx *g, double *lo, double *hi)
+{
+    double a = HUGE_VAL, b = -HUGE_VAL;
+    for (int k = 0; k < 4; k++) {
+        double p0 = proj(g->rv[k][0], g->rv[k][1], m->x0, m->z0);
+        double p1 = proj(g->rv[k][0], g->rv[k][1], m->x1, m->z1);
+        a = dmin(a, dmin(p0, p1));
+        b = dmax(b, dmax(p0, p1));
+    }
+    *lo = a - pad(a);
+    *hi = b + pad(b);
+}
+
+/* Bound [*s0, *s1] of the shadows of every mask of node n from every point
+ * of the group, within the window (fact 1).  0 when it misses the window. */
+static int shadow_bound(const occ_tree *t, const occ_node *n, const grp_ctx *g, double *s0,
+                        double *s1)
+{
+    double X0 = n->x0, X1 = n->x1, Z0 = n->z0, Z1 = n->z1 < 0 ? n->z1 : 0;
+    double lo, hi;
+    if (n->child[0] < 0 && Z0 > g->rz1 && n->z1 <= 0) {
+        leaf_bound(&t->mask[n->lo], g, &lo, &hi);
+    } else if (Z0 > g->gz1) { /* wholly in front of every point: case 2 for all */
+        hi = X1 >= g->gx0 ? proj(g->gx0, g->gz1, X1, Z0) : proj(g->gx0, g->gz0, X1, Z1);
+        lo = X0 <= g->gx1 ? proj(g->gx1, g->gz1, X0, Z0) : proj(g->gx1, g->gz0, X0, Z1);
+        lo -= pad(lo);
+        hi += pad(hi);
+    } else if (X0 > g->gx1) { /* reaches behind the points, wholly right */
+        lo = proj(g->gx1, g->gz0, X0, Z1);
+        lo -= pad(lo);
+        hi = HUGE_VAL;
+    } else if (X1 < g->gx0) { /* ... wholly left */
+        lo = -HUGE_VAL;
+        hi = proj(g->gx0, g->gz0, X1, Z1);
+        hi += pad(hi);
+    } else {
+        lo = -HUGE_VAL;
+        hi = HUGE_VAL;
+    }
+    *s0 = dmax(lo, g->w0);
+    *s1 = dmin(hi, g->w1);
+    return *s0 <= *s1;
+}
+
+/* 1 when node n holds one of the group's own masks (sorted positions). */
+static int holds_own(const occ_node *n, const grp_ctx *g)
+{
+    int a = 0, b = g->nown;
+    while (a < b) {
+        int mid = (a + b) / 2;
+        if (g->own[mid] < n->lo)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    return a < g->nown && g->own[a] < n->hi;
+}
+
+/* An interval inside U(P) for every point P of the group, from a chain node
+ * wholly in front of the group holding none of its own masks (fact 2). */
+static int aggregate(const occ_node *n, const grp_ctx *g, double *c0, double *c1)
+{
+    double gap = n->z0 - g->gz1, amin = -g->gz1, amax = -g->gz0;
+    double dx = dmax(g->w1 - g->gx0, g->gx1 - g->w0);
+    double b = 1.05 * (g->eps * n->ltot + 1e-13 * (n->hi - n->lo)) * (amax * amax + dx * dx) /
+               (amin * gap * gap);
+    if (!(b <= 0.25 * g->tol))
+        return 0;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int r = 0; r < 4; r++) {
+        double vx = n->rep[r][0], vz = n->rep[r][1];
+        /* over the group: proj decreases with px; monotone in pz */
+        double sup = dmax(proj(g->gx0, g->gz0, vx, vz), proj(g->gx0, g->gz1, vx, vz));
+        double inf = dmin(proj(g->gx1, g->gz0, vx, vz), proj(g->gx1, g->gz1, vx, vz));
+        lo = dmin(lo, sup);
+        hi = dmax(hi, inf);
+    }
+    lo = dmax(lo, g->w0);
+    hi = dmin(hi, g->w1);
+    *c0 = lo + b + pad(lo);
+    *c1 = hi - b - pad(hi);
+    return *c1 > *c0;
+}
+
+/* The walk over the tree for one group: w->ug gains the certain intervals,
+ * w->cand gets the candidate masks (positions in tree.mask). */
+static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
+{
+    w->ncand = 0;
+    if (t->root < 0)
+        return SP_OK;
+    int sp = 0;
+    if (grow_ints(&w->stack, &w->cap_stack, 128))
+        return SP_ERR_NOMEM;
+    w->stack[sp++] = t->root;
+    while (sp > 0) {
+        const occ_node *n = &t->node[w->stack[--sp]];
+        w->c.nodes++;
+        if (!(n->z1 > g->gz0) || n->z0 > 0)
+            continue; /* behind every point, or beyond the hologram plane */
+        double s0, s1, c0, c1;
+        if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+            continue;
+        if (n->chain && n->z0 > g->gz1 && !holds_own(n, g) && aggregate(n, g, &c0, &c1)) {
+            if (sp_extents_insert(&w->ug, c0, c1, g->tol))
+                return SP_ERR_NOMEM;
+            if (occ_contains(&w->ug, s0, s1))
+                continue;
+        }
+        if (n->child[0] < 0) {
+            if (grow_ints(&w->cand, &w->cap_cand, w->ncand + 1))
+                return SP_ERR_NOMEM;
+            w->cand[w->ncand++] = (int)(n - t->node);
+            continue;
+        }
+        if (grow_ints(&w->stack, &w->cap_stack, sp + 2))
+            return SP_ERR_NOMEM;
+        const occ_node *a = &t->node[n->child[0]], *b = &t->node[n->child[1]];
+        int near = a->z1 >= b->z1 ? 0 : 1; /* nearer the hologram first */
+        w->stack[sp++] = n->child[1 - near];
+        w->stack[sp++] = n->child[near];
+    }
+    /* Candidates whose bound the later aggregates cover add nothing; the
+     * rest go widest bound first, so that hidden points stop early. */
+    if (w->ncand > w->cap_width) {
+        double *p = realloc(w->width, (size_t)w->cap_cand * sizeof *p);
+        if (!p)
+            return SP_ERR_NOMEM;
+        w->width = p;
+        w->cap_width = w->cap_cand;
+    }
+    int k = 0;
+    for (int q = 0; q < w->ncand; q++) {
+        const occ_node *n = &t->node[w->cand[q]];
+        double s0, s1;
+        if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+            continue;
+        int at = k++;
+        for (; at > 0 && w->width[at - 1] < s1 - s0; at--) {
+            w->width[at] = w->width[at - 1];
+            w->cand[at] = w->cand[at - 1];
+        }
+        w->width[at] = s1 - s0;
+        w->cand[at] = n->lo;
+    }
+    w->ncand = k;
+    return SP_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* Per point                                                           */
+/* ------------------------------------------------------------------ */
+
+static sp_status store_regions(thread_ws *w, const sp_extent_list *vis, occ_res *r, int buf)
+{
+    if (w->rn + (size_t)vis->count > w->rcap) {
+        size_t c = w->rcap ? w->rcap : 1024;
+        while (c < w->rn + (size_t)vis->count)
+            c *= 2;
+        sp_extent *p = realloc(w->rb, c * sizeof *p);
+        if (!p)
+            return SP_ERR_NOMEM;
+        w->rb = p;
+        w->rcap = c;
+    }
+    memcpy(w->rb + w->rn, vis->v, (size_t)vis->count * sizeof *vis->v);
+    *r = (occ_res){vis->count, buf, w->rn};
+    w->rn += (size_t)vis->count;
+    return SP_OK;
+}
+
+static sp_status copy_list(const sp_extent_list *a, sp_extent_list *b)
+{
+    if (a->count > b->cap) {
+        sp_extent *v = realloc(b->v, (size_t)a->count * sizeof *v);
+        if (!v)
+            return SP_ERR_NOMEM;
+        b->v = v;
+        b->cap = a->count;
+    }
+    if (a->count)
+        memcpy(b->v, a->v, (size_t)a->count * sizeof *a->v);
+    b->count = a->count;
+    return SP_OK;
+}
+
+/* Stages 5-7 for point i from the group's certain list and candidates. */
+static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt *p,
+                            double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
+                            occ_res *r, int buf)
+{
+    double tol = o->merge_tol_mm, s0, s1;
+    if (copy_list(&w->ug, &w->occ) ||
+        occ_insert_input_gaps(e, h0, h1, tol, &w->occ, &w->tmp))
+        return SP_ERR_NOMEM;
+    *r = (occ_res){-1, buf, 0};
+    if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
+        w->c.dropped++;
+        return SP_OK;
+    }
+    int nwild = t->nmask - t->ntree; /* wild masks: tested for every point */
+    for (int q = 0; q < w->ncand + nwild; q++) {
+        const sp_mask *m = &t->mask[q < w->ncand ? w->cand[q] : t->ntree + q - w->ncand];
+        if (occ_own_mask(e, m))
+            continue;
+        w->c.tests++;
+        if (occ_shadow(p->px, p->pz, m, h0, h1, o->geom_eps_mm, &s0, &s1)) {
+            w->c.shadows++;
+            if (sp_extents_insert(&w->occ, s0, s1, tol))
+                return SP_ERR_NOMEM;
+            if (occ_covers(&w->occ, p->lo, p->hi, tol))
+                break; /* hidden: the rest cannot make it visible */
+        }
+    }
+    if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
+        w->c.dropped++;
+        return SP_OK;
+    }
+    if (sp_extents_complement(&w->occ, p->lo, p->hi, &w->vis))
+        return SP_ERR_NOMEM;
+    if (w->vis.count == 0) {
+        w->c.dropped++;
+        return SP_OK;
+    }
+    w->c.out++;
+    return store_regions(w, &w->vis, r, buf);
+}
+
+/* A point that was never grouped (a huge coordinate): all masks. */
+static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt *p,
+                            double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
+                            occ_res *r, int buf)
+{
+    w->ncand = 0;
+    if (grow_ints(&w->cand, &w->cap_cand, t->ntree))
+        return SP_ERR_NOMEM;
+    for (int k = 0; k < t->ntree; k++)
+        w->cand[w->ncand++] = k;
+    sp_extents_clear(&w->ug);
+    return eval_point(t, e, p, h0, h1, o, w, r, buf);
+}
+
+static sp_status process_groups(const sp_display *d, const sp_line *pts,
+                                const sp_occlude_opts *o, line_ws *L, int g0, int g1,
+                                thread_ws *w, int buf)
+{
+    double h0, h1;
+    sp_display_extent(d, &h0, &h1);
+    for (int gi = g0; gi < g1; gi++) {
+        const occ_grp *g = &L->grp[gi];
+        grp_ctx gc;
+        sp_status st = group_setup(L, pts, g, h0, h1, o, w, &gc);
+        if (!st)
+            st = walk(&L->tree, &gc, w);
+        w->c.groups++;
+        for (int k = 0; k < g->count && !st; k++) {
+            int i = L->keys[g->first + k].i;
+            st = eval_point(&L->tree, &pts->pts[i], &L->pt[i], h0, h1, o, w, &L->res[i], buf);
+        }
+        if (st)
+            return st;
+    }
+    return SP_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* Lines                                                               */
+/* ------------------------------------------------------------------ */
+
+static sp_status prepare_line(const sp_display *d, const sp_line *pts, const sp_mask_line *ml,
+                              const sp_occlude_opts *o, line_ws *L, thread_ws *w, int buf)
+{
+    sp_status st = occ_tree_build(&L->tree, ml ? ml->v : NULL, ml ? ml->count : 0,
+                                  o->geom_eps_mm);
+    if (!st)
+        st = prepare_points(d, pts, o, L, &w->c);
+    if (st)
+        return st;
+    make_groups(pts, L);
+    double h0, h1;
+    sp_display_extent(d, &h0, &h1);
+    for (int i = 0; i < pts->count && !st; i++)
+        if (L->res[i].cnt == -2)
+            st = eval_alone(&L->tree, &pts->pts[i], &L->pt[i], h0, h1, o, w, &L->res[i], buf);
+    return st;
+}
+
+static sp_status write_line(const sp_line *pts, const line_ws *L, const thread_ws *ws,
+                            sp_pointset *out, int j)
+{
+    for (int i = 0; i < pts->count; i++) {
+        const occ_res *r = &L->res[i];
+        if (r->cnt <= 0)
+            continue;
+        sp_emitter v = pts->pts[i];
+        v.nregions = r->cnt;
+        v.regions = ws[r->buf].rb + r->off;
+        if (sp_pointset_add(out, j, &v))
+            return SP_ERR_NOMEM;
+    }
+    return SP_OK;
+}
+
+static void thread_ws_free(thread_ws *w)
+{
+    free(w->stack);
+    free(w->cand);
+    free(w->width);
+    free(w->own);
+    free(w->rb);
+    sp_extents_free(&w->ug);
+    sp_extents_free(&w->occ);
+    sp_extents_free(&w->vis);
+    sp_extents_free(&w->tmp);
+    sp_extents_free(&w->gaps);
+    sp_extents_free(&w->common);
+}
+
+static size_t thread_ws_bytes(const thread_ws *w)
+{
+    size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
+               (size_t)w->cap_width * sizeof(double) +
+               w->rcap * sizeof(sp_extent);
+    const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
+    for (int k = 0; k < 6; k++)
+        b += (size_t)l[k]->cap * sizeof(sp_extent);
+    return b;
+}
+
+static void line_ws_free(line_ws *L)
+{
+    occ_tree_free(&L->tree);
+    free(L->pt);
+    free(L->keys);
+    free(L->res);
+    free(L->grp);
+}
+
+static size_t line_ws_bytes(const line_ws *L)
+{
+    return sizeof *L + occ_tree_bytes(&L->tree) +
+           (size_t)L->cap_pt * (sizeof(occ_pt) + sizeof(pt_key) + sizeof(occ_res) + sizeof(occ_grp));
+}
+
+static void take_counts(thread_ws *w, occ_counts *c)
+{
+    c->dropped += w->c.dropped;
+    c->out += w->c.out;
+    c->tests += w->c.tests;
+    c->shadows += w->c.shadows;
+    c->nodes += w->c.nodes;
+    c->groups += w->c.groups;
+    memset(&w->c, 0, sizeof w->c);
+}
+
+/* One line by one thread. */
+static sp_status one_line(const sp_display *d, const sp_line *pts, const sp_mask_line *ml,
+                          const sp_occlude_opts *o, line_ws *L, thread_ws *ws, int t,
+                          sp_pointset *out, int j, occ_counts *c)
+{
+    ws[t].rn = 0;
+    sp_status st = prepare_line(d, pts, ml, o, L, &ws[t], t);
+    if (!st)
+        st = process_groups(d, pts, o, L, 0, L->ngrp, &ws[t], t);
+    if (!st)
+        st = write_line(pts, L, ws, out, j);
+    take_counts(&ws[t], c);
+    return st;
+}
+
+sp_status occ_lines_fast(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
+                         const sp_maskset *masks, const sp_occlude_opts *o,
+                         sp_pointset *out, occ_counts *c, size_t *scratch_peak)
+{
+    int nl = pts->nlines, nt = sp_context_threads(ctx);
+    size_t npts = sp_pointset_count(pts);
+    if (npts < 2048) /* waking the pool costs more than the work */
+        nt = 1;
+    line_ws *L = calloc((size_t)nt, sizeof *L);
+    thread_ws *W = calloc((size_t)nt, sizeof *W);
+    if (!L || !W) {
+        free(L);
+        free(W);
+        return SP_ERR_NOMEM;
+    }
+    int failed = 0;
+    if (nl >= 2 * nt || nt == 1) { /* parallel over lines */
+        int done = 0;
+#pragma omp parallel num_threads(nt)
+        {
+            int t = 0;
+#ifdef _OPENMP
+            t = omp_get_thread_num();
+#endif
+#pragma omp for schedule(dynamic, 1)
+            for (int j = 0; j < nl; j++) {
+                int bad;
+#pragma omp atomic read
+                bad = failed;
+                if (bad)
+                    continue;
+                const sp_mask_line *ml = masks && j < masks->nlines ? &masks->lines[j] : NULL;
+                if (one_line(d, &pts->lines[j], ml, o, &L[t], W, t, out, j, &c[j])) {
+#pragma omp atomic write
+                    failed = 1;
+                }
+                int now;
+#pragma omp atomic capture
+                now = ++done;
+                if (t == 0) /* the callback is not thread-safe */
+                    sp_progress(ctx, "occlude", (double)now / nl);
+            }
+        }
+    } else { /* few lines: the groups of each line in parallel */
+        for (int j = 0; j < nl && !failed; j++) {
+            const sp_line *pl = &pts->lines[j];
+            const sp_mask_line *ml = masks && j < masks->nlines ? &masks->lines[j] : NULL;
+            for (int t = 0; t < nt; t++)
+                W[t].rn = 0;
+            if (prepare_line(d, pl, ml, o, &L[0], &W[0], 0)) {
+                failed = 1;
+                break;
+            }
+            int ng = L[0].ngrp;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(nt)
+            for (int g = 0; g < ng; g++) {
+                int t = 0, bad;
+#ifdef _OPENMP
+                t = omp_get_thread_num();
+#endif
+#pragma omp atomic read
+                bad = failed;
+                if (!bad && process_groups(d, pl, o, &L[0], g, g + 1, &W[t], t)) {
+#pragma omp atomic write
+                    failed = 1;
+                }
+            }
+            if (!failed && write_line(pl, &L[0], W, out, j))
+                failed = 1;
+            for (int t = 0; t < nt; t++)
+                take_counts(&W[t], &c[j]);
+            sp_progress(ctx, "occlude", (double)(j + 1) / nl);
+        }
+    }
+    size_t peak = 0;
+    for (int t = 0; t < nt; t++) {
+        peak += line_ws_bytes(&L[t]) + thread_ws_bytes(&W[t]);
+        line_ws_free(&L[t]);
+        thread_ws_free(&W[t]);
+    }
+    free(L);
+    free(W);
+    if (scratch_peak)
+        *scratch_peak = peak;
+    return failed ? SP_ERR_NOMEM : SP_OK;
+}

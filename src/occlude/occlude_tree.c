@@ -1,0 +1,421 @@
+/*
+ * occlude_tree.c -- builds the per-scanplane mask hierarchy of the fast
+ * occlusion path (occlude_tree.h; the method is in occlude_fast.c).
+ *
+ * 1. Chains.  A mask is a chain candidate when both ends are at z <= 0 and
+ *    its length, computed exactly as sp_mask_shadow computes it, exceeds
+ *    geom_eps_mm (so sp_mask_shadow never skips it as degenerate or clips
+ *    it at the hologram plane).  The 2n ends of the candidates are sorted by
+ *    (x, z); a run of exactly two equal ends of two different masks links
+ *    them.  Chains are walked from every free end, in mask order, then the
+ *    remaining closed loops: the order is fixed by the input, not by the
+ *    thread count.  The stored masks are not reoriented (sp_mask_shadow's
+ *    rounding depends on the order of the ends); the chain order is kept in
+ *    the node representatives only.
+ * 2. Tree.  Each chain (and each mask that is in no chain) is an item; items
+ *    are split recursively at the median of their bounding-box centres along
+ *    the longer axis; an item's chain becomes a balanced binary tree over its
+ *    masks in chain order.  Leaves hold one mask; n masks give 2n - 1 nodes.
+ * Cost O(n log n) per scanplane, memory O(n).
+ */
+#include "occlude/occlude_tree.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct end_rec {
+    double x, z;
+    int mask, end;
+} end_rec;
+
+typedef struct seq_rec {
+    int mask, flip; /* flip: the chain runs from end 1 to end 0 of the mask */
+} seq_rec;
+
+typedef struct item {
+    int start, count; /* seq[start .. start+count-1]                        */
+    int chain;        /* 1: a chain (of >= 1 masks); 0: a lone non-chain mask */
+    double cx, cz;    /* centre of its bounding box                          */
+} item;
+
+typedef struct build_scratch {
+    end_rec *ends;
+    int *nb;      /* 2 per mask: neighbouring mask at end 0 / 1, or -1     */
+    int *nbend;   /* the neighbour's end that meets it                      */
+    char *kind;   /* 0 wild, 1 chain candidate, 2 other                     */
+    seq_rec *seq;
+    item *items;
+    int cap;
+} build_scratch;
+
+static void scratch_free(build_scratch *s)
+{
+    if (!s)
+        return;
+    free(s->ends);
+    free(s->nb);
+    free(s->nbend);
+    free(s->kind);
+    free(s->seq);
+    free(s->items);
+    free(s);
+}
+
+void occ_tree_free(occ_tree *t)
+{
+    if (!t)
+        return;
+    free(t->mask);
+    free(t->node);
+    free(t->pp);
+    scratch_free(t->scratch);
+    memset(t, 0, sizeof *t);
+}
+
+size_t occ_tree_bytes(const occ_tree *t)
+{
+    size_t b = (size_t)t->cap_mask * sizeof(sp_mask) + (size_t)t->cap_node * sizeof(occ_node) +
+               (size_t)t->cap_pp * sizeof(occ_poly_pos);
+    if (t->scratch)
+        b += (size_t)t->cap_scratch * (2 * sizeof(end_rec) + 4 * sizeof(int) + 1 +
+                                       sizeof(seq_rec) + sizeof(item));
+    return b;
+}
+
+static int grow(void **p, int *cap, int n, size_t elem)
+{
+    if (n <= *cap)
+        return 0;
+    int c = *cap ? *cap : 64;
+    while (c < n) {
+        if (c > (1 << 28))
+            return 1;
+        c *= 2;
+    }
+    void *q = realloc(*p, (size_t)c * elem);
+    if (!q)
+        return 1;
+    *p = q;
+    *cap = c;
+    return 0;
+}
+
+static sp_status reserve(occ_tree *t, int n)
+{
+    if (!t->scratch) {
+        t->scratch = calloc(1, sizeof(build_scratch));
+        if (!t->scratch)
+            return SP_ERR_NOMEM;
+    }
+    build_scratch *s = t->scratch;
+    int need = n > 0 ? n : 1;
+    if (need > s->cap) {
+        int c = s->cap ? s->cap : 64;
+        while (c < need) {
+            if (c > (1 << 27))
+                return SP_ERR_NOMEM;
+            c *= 2;
+        }
+        end_rec *e = realloc(s->ends, 2 * (size_t)c * sizeof *e);
+        if (e)
+            s->ends = e;
+        int *nb = realloc(s->nb, 2 * (size_t)c * sizeof *nb);
+        if (nb)
+            s->nb = nb;
+        int *ne = realloc(s->nbend, 2 * (size_t)c * sizeof *ne);
+        if (ne)
+            s->nbend = ne;
+        char *k = realloc(s->kind, (size_t)c);
+        if (k)
+            s->kind = k;
+        seq_rec *q = realloc(s->seq, (size_t)c * sizeof *q);
+        if (q)
+            s->seq = q;
+        item *it = realloc(s->items, (size_t)c * sizeof *it);
+        if (it)
+            s->items = it;
+        if (!e || !nb || !ne || !k || !q || !it)
+            return SP_ERR_NOMEM;
+        s->cap = c;
+        t->cap_scratch = c;
+    }
+    if (grow((void **)&t->mask, &t->cap_mask, need, sizeof *t->mask) ||
+        grow((void **)&t->node, &t->cap_node, 2 * need, sizeof *t->node) ||
+        grow((void **)&t->pp, &t->cap_pp, need, sizeof *t->pp))
+        return SP_ERR_NOMEM;
+    return SP_OK;
+}
+
+/* The length as sp_mask_shadow computes it (same operations, same order). */
+static double mask_len(const sp_mask *m)
+{
+    return sqrt((m->x1 - m->x0) * (m->x1 - m->x0) + (m->z1 - m->z0) * (m->z1 - m->z0));
+}
+
+static int wild(const sp_mask *m)
+{
+    const double big = 1e12;
+    return !(fabs(m->x0) <= big && fabs(m->z0) <= big && fabs(m->x1) <= big &&
+             fabs(m->z1) <= big);
+}
+
+static int cmp_end(const void *pa, const void *pb)
+{
+    const end_rec *a = pa, *b = pb;
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    if (a->mask != b->mask)
+        return a->mask < b->mask ? -1 : 1;
+    return a->end - b->end;
+}
+
+/* Links the ends of chain candidates that meet exactly two at a point. */
+static void link_ends(build_scratch *s, const sp_mask *m, int n)
+{
+    int ne = 0;
+    for (int i = 0; i < n; i++) {
+        s->nb[2 * i] = s->nb[2 * i + 1] = -1;
+        if (s->kind[i] != 1)
+            continue;
+        s->ends[ne++] = (end_rec){m[i].x0, m[i].z0, i, 0};
+        s->ends[ne++] = (end_rec){m[i].x1, m[i].z1, i, 1};
+    }
+    if (ne > 1)
+        qsort(s->ends, (size_t)ne, sizeof *s->ends, cmp_end);
+    for (int a = 0; a < ne;) {
+        int b = a + 1;
+        while (b < ne && s->ends[b].x == s->ends[a].x && s->ends[b].z == s->ends[a].z)
+            b++;
+        if (b - a == 2 && s->ends[a].mask != s->ends[a + 1].mask) {
+            const end_rec *p = &s->ends[a], *q = &s->ends[a + 1];
+            s->nb[2 * p->mask + p->end] = q->mask;
+            s->nbend[2 * p->mask + p->end] = q->end;
+            s->nb[2 * q->mask + q->end] = p->mask;
+            s->nbend[2 * q->mask + q->end] = p->end;
+        }
+        a = b;
+    }
+}
+
+/* Appends the chain through mask i entered at end e_in to seq; returns its
+ * length.  kind 1 -> 3 marks a mask as used. */
+static int walk(build_scratch *s, int i, int e_in, int at)
+{
+    int n = 0;
+    while (i >= 0 && s->kind[i] == 1) {
+        s->kind[i] = 3;
+        s->seq[at + n++] = (seq_rec){i, e_in == 1};
+        int e_out = 1 - e_in;
+        int next = s->nb[2 * i + e_out];
+        e_in = next >= 0 ? s->nbend[2 * i + e_out] : 0;
+        i = next;
+    }
+    return n;
+}
+
+static void item_centre(const sp_mask *m, const seq_rec *q, int count, item *it)
+{
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
+    for (int k = 0; k < count; k++) {
+        const sp_mask *a = &m[q[k].mask];
+        x0 = fmin(x0, fmin(a->x0, a->x1)), x1 = fmax(x1, fmax(a->x0, a->x1));
+        z0 = fmin(z0, fmin(a->z0, a->z1)), z1 = fmax(z1, fmax(a->z0, a->z1));
+    }
+    it->cx = 0.5 * (x0 + x1);
+    it->cz = 0.5 * (z0 + z1);
+}
+
+/* Chains and lone masks as items; returns the number of items. */
+static int make_items(build_scratch *s, const sp_mask *m, int n)
+{
+    int ni = 0, at = 0;
+    for (int pass = 0; pass < 2; pass++) /* open chains first, then loops */
+        for (int i = 0; i < n; i++) {
+            if (s->kind[i] != 1)
+                continue;
+            int e_in;
+            if (s->nb[2 * i] < 0)
+                e_in = 0;
+            else if (s->nb[2 * i + 1] < 0)
+                e_in = 1;
+            else if (pass == 1)
+                e_in = 0;
+            else
+                continue;
+            int len = walk(s, i, e_in, at);
+            s->items[ni++] = (item){at, len, 1, 0, 0};
+            at += len;
+        }
+    for (int i = 0; i < n; i++)
+        if (s->kind[i] == 2) {
+            s->seq[at] = (seq_rec){i, 0};
+            s->items[ni++] = (item){at++, 1, 0, 0, 0};
+        }
+    for (int k = 0; k < ni; k++)
+        item_centre(m, s->seq + s->items[k].start, s->items[k].count, &s->items[k]);
+    return ni;
+}
+
+static void box_union(occ_node *n, const occ_node *a, const occ_node *b)
+{
+    n->x0 = fmin(a->x0, b->x0), n->x1 = fmax(a->x1, b->x1);
+    n->z0 = fmin(a->z0, b->z0), n->z1 = fmax(a->z1, b->z1);
+}
+
+static int new_leaf(occ_tree *t, const sp_mask *src, seq_rec q, int chain)
+{
+    int pos = t->ntree++, id = t->nnode++;
+    const sp_mask *m = &src[q.mask];
+    t->mask[pos] = *m;
+    occ_node *n = &t->node[id];
+    memset(n, 0, sizeof *n);
+    n->x0 = fmin(m->x0, m->x1), n->x1 = fmax(m->x0, m->x1);
+    n->z0 = fmin(m->z0, m->z1), n->z1 = fmax(m->z0, m->z1);
+    n->lo = pos, n->hi = pos + 1;
+    n->child[0] = n->child[1] = -1;
+    n->chain = chain;
+    if (chain) {
+        double ax = q.flip ? m->x1 : m->x0, az = q.flip ? m->z1 : m->z0;
+        double bx = q.flip ? m->x0 : m->x1, bz = q.flip ? m->z0 : m->z1;
+        n->ltot = mask_len(m);
+        n->rep[0][0] = ax, n->rep[0][1] = az;
+        n->rep[1][0] = bx, n->rep[1][1] = bz;
+        int a_left = ax <= bx;
+        n->rep[2][0] = a_left ? ax : bx, n->rep[2][1] = a_left ? az : bz;
+        n->rep[3][0] = a_left ? bx : ax, n->rep[3][1] = a_left ? bz : az;
+    }
+    return id;
+}
+
+static int new_inner(occ_tree *t, int a, int b, int chain)
+{
+    int id = t->nnode++;
+    occ_node *n = &t->node[id];
+    const occ_node *l = &t->node[a], *r = &t->node[b];
+    memset(n, 0, sizeof *n);
+    box_union(n, l, r);
+    n->lo = l->lo, n->hi = r->hi;
+    n->child[0] = a, n->child[1] = b;
+    n->chain = chain;
+    if (chain) {
+        n->ltot = l->ltot + r->ltot;
+        memcpy(n->rep[0], l->rep[0], sizeof n->rep[0]);
+        memcpy(n->rep[1], r->rep[1], sizeof n->rep[1]);
+        const double *mn = l->rep[2][0] <= r->rep[2][0] ? l->rep[2] : r->rep[2];
+        const double *mx = l->rep[3][0] >= r->rep[3][0] ? l->rep[3] : r->rep[3];
+        n->rep[2][0] = mn[0], n->rep[2][1] = mn[1];
+        n->rep[3][0] = mx[0], n->rep[3][1] = mx[1];
+    }
+    return id;
+}
+
+/* A balanced tree over seq[a .. b-1] of one chain (leaves in chain order). */
+static int build_chain(occ_tree *t, const sp_mask *src, const seq_rec *seq, int a, int b,
+                       int chain)
+{
+    if (b - a == 1)
+        return new_leaf(t, src, seq[a], chain);
+    int mid = a + (b - a) / 2;
+    int l = build_chain(t, src, seq, a, mid, chain);
+    int r = build_chain(t, src, seq, mid, b, chain);
+    return new_inner(t, l, r, chain);
+}
+
+static int cmp_cx(const void *pa, const void *pb)
+{
+    const item *a = pa, *b = pb;
+    if (a->cx != b->cx)
+        return a->cx < b->cx ? -1 : 1;
+    return a->start - b->start;
+}
+
+static int cmp_cz(const void *pa, const void *pb)
+{
+    const item *a = pa, *b = pb;
+    if (a->cz != b->cz)
+        return a->cz < b->cz ? -1 : 1;
+    return a->start - b->start;
+}
+
+/* Median split of items[a .. b-1]; depth is O(log n) since each split
+ * halves the items and a chain's own tree is balanced. */
+static int build_items(occ_tree *t, const sp_mask *src, const build_scratch *s, item *it,
+                       int a, int b)
+{
+    if (b - a == 1)
+        return build_chain(t, src, s->seq, it[a].start, it[a].start + it[a].count, it[a].chain);
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
+    for (int k = a; k < b; k++) {
+        x0 = fmin(x0, it[k].cx), x1 = fmax(x1, it[k].cx);
+        z0 = fmin(z0, it[k].cz), z1 = fmax(z1, it[k].cz);
+    }
+    qsort(it + a, (size_t)(b - a), sizeof *it, x1 - x0 >= z1 - z0 ? cmp_cx : cmp_cz);
+    int mid = a + (b - a) / 2;
+    int l = build_items(t, src, s, it, a, mid);
+    int r = build_items(t, src, s, it, mid, b);
+    return new_inner(t, l, r, 0);
+}
+
+static int cmp_pp(const void *pa, const void *pb)
+{
+    const occ_poly_pos *a = pa, *b = pb;
+    if (a->polygon != b->polygon)
+        return a->polygon < b->polygon ? -1 : 1;
+    return a->pos - b->pos;
+}
+
+sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
+{
+    t->nmask = t->ntree = t->nnode = t->npp = 0;
+    t->root = -1;
+    if (n <= 0)
+        return SP_OK;
+    if (reserve(t, n))
+        return SP_ERR_NOMEM;
+    build_scratch *s = t->scratch;
+    int nwild = 0;
+    for (int i = 0; i < n; i++) {
+        const sp_mask *m = &masks[i];
+        if (wild(m))
+            s->kind[i] = 0, nwild++;
+        else if (m->z0 <= 0 && m->z1 <= 0 && mask_len(m) > eps)
+            s->kind[i] = 1;
+        else
+            s->kind[i] = 2;
+    }
+    link_ends(s, masks, n);
+    int ni = make_items(s, masks, n);
+    if (ni > 0)
+        t->root = build_items(t, masks, s, s->items, 0, ni);
+    t->nmask = t->ntree;
+    for (int i = 0; i < n; i++) /* wild masks after the tree's */
+        if (s->kind[i] == 0)
+            t->mask[t->nmask++] = masks[i];
+    for (int p = 0; p < t->nmask; p++)
+        if (t->mask[p].polygon >= 0)
+            t->pp[t->npp++] = (occ_poly_pos){t->mask[p].polygon, p};
+    if (t->npp > 1)
+        qsort(t->pp, (size_t)t->npp, sizeof *t->pp, cmp_pp);
+    (void)nwild;
+    return SP_OK;
+}
+
+int occ_tree_polygon(const occ_tree *t, int polygon, int *first)
+{
+    int a = 0, b = t->npp;
+    while (a < b) {
+        int mid = (a + b) / 2;
+        if (t->pp[mid].polygon < polygon)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    int e = a;
+    while (e < t->npp && t->pp[e].polygon == polygon)
+        e++;
+    *first = a;
+    return e - a;
+}
