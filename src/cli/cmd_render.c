@@ -115,7 +115,8 @@ static sp_status write_view_sweep(sp_context *ctx, const sp_display *d, const fl
         return sp_fail(ctx, SP_ERR_NOMEM, "view sweep: out of memory");
     st = sp_view_sweep(ctx, d, fr, &vo, SP_SWEEP_EYE, lo, hi, count, ims);
     if (!st)
-        st = sp_view_write_gif(ctx, d, ims, count, path, 0.0, 2.2, 25);
+        st = sp_view_write_gif(ctx, d, ims, count, path, SP_VIEW_WHITE_AUTO, SP_VIEW_GAMMA_AUTO,
+                               25);
     for (int k = 0; k < count; k++)
         sp_view_image_free(&ims[k]);
     free(ims);
@@ -245,6 +246,10 @@ int sp_cmd_render(int argc, char **argv)
         return sp_cli_error(ctx);
     }
     const sp_display *d = &c.display;
+    if (ra.view && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+        sp_warn(ctx, "render: the display uses nyquist: seed (both sidebands): the twin image "
+                "overlaps the virtual image in every view; the default display (preset mark1) "
+                "gives the image alone");
     float *fr = malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
     if (!fr) {
         sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a %d x %d frame", d->scanplanes,
