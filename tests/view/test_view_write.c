@@ -170,7 +170,7 @@ TEST(cli_view)
     free(s);
     snprintf(cmd, sizeof cmd, "'%s' view '%s' --sweep 2 -q -o '%s/sw.gif'", cli, fr, dir);
     CHECK(system(cmd) == 0);
-    snprintf(js, sizeof js, "%s/sw_001.png", dir);
+    snprintf(js, sizeof js, "%s/sw_0001.png", dir);
     CHECK(access(js, F_OK) == 0);
     snprintf(cmd, sizeof cmd, "'%s' view '%s' --pupil -2 -q 2>/dev/null", cli, fr);
     CHECK(system(cmd) != 0);
