@@ -120,11 +120,17 @@ typedef struct fast_work {
     int xlen;
 } fast_work;
 
-/* a b for finite values, without C99's NaN-recovery branch */
+/* a b for finite values, without C99's NaN-recovery branch.  The result is
+ * built through its two-double layout (C11 6.2.5p13) rather than CMPLX,
+ * which glibc's complex.h does not define for clang. */
 static inline double complex cmul(double complex a, double complex b)
 {
     double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
-    return CMPLX(ar * br - ai * bi, ar * bi + ai * br);
+    double complex r;
+    double *parts = (double *)&r;
+    parts[0] = ar * br - ai * bi;
+    parts[1] = ar * bi + ai * br;
+    return r;
 }
 
 static int same_pupil(const spv_geom *a, const spv_geom *b)
