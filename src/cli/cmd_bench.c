@@ -27,8 +27,10 @@ static const char BENCH_HELP[] =
     "updates per second for the reference backend (1 thread) and the fast backend\n"
     "(1 thread and N threads), their ratios and the per-line relative RMS error\n"
     "between fast and reference; then the same for facets (facet-sample updates\n"
-    "per second, docs/facet.md), the occlusion benchmark and the view benchmark\n"
-    "(one eye view and the 7-eye sweep of `render`, fast and reference paths).\n"
+    "per second, docs/facet.md), the occlusion benchmark, a Mark I frame of the\n"
+    "shaded dense bunny end to end against its wireframe (docs/dense.md) and the\n"
+    "view benchmark (one eye view and the 7-eye sweep of `render`, fast and\n"
+    "reference paths).\n"
     "\n"
     "  --quick            a smaller scene and shorter timings (~1 s)\n"
     "  --points N         points per scanplane (default 256, quick 64)\n"
@@ -331,6 +333,9 @@ int sp_cmd_bench(int argc, char **argv)
                 c.ctx.error[0] ? ": " : "", c.ctx.error);
         return 1;
     }
+    fflush(stdout);
+    if (sp_bench_dense(&c.ctx, o.quick))
+        return 1;
     fflush(stdout);
     return sp_bench_view(&c.ctx, &c.display, o.quick) ? 1 : 0;
 }
