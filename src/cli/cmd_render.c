@@ -6,6 +6,7 @@
  * command).  Argument parsing, file naming and progress only.
  */
 #include "cli/cli.h"
+#include "cli/render_report.h"
 #include "occlude/occlude_cli.h"
 
 #include <math.h>
@@ -24,6 +25,11 @@ static const char HELP[] =
     "  OUTDIR/preview_NNNN.png                  ordinary 2-D preview\n"
     "  OUTDIR/view_NNNN.gif                     simulated eye views across the\n"
     "                                           view zone (numerical reconstruction)\n"
+    "  OUTDIR/view_eyeKK_NNNN.png (+ .json)     each of those views\n"
+    "  OUTDIR/view_NNNN.png (+ .json)           the view from the zone centre\n"
+    "and for the run OUTDIR/index.html, a report to open in a browser: per frame\n"
+    "the preview beside the reconstruction, the eye sweep with a slider, and the\n"
+    "display and the stage timings.\n"
     "\n"
     "  -o, --output DIR   output directory (created if needed; required)\n"
     SP_CLI_FRAMES_HELP("all")
@@ -31,6 +37,7 @@ static const char HELP[] =
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
     "  --view-count N     eye positions in each view sweep (default 7)\n"
+    "  --no-report        no index.html\n"
     OCC_CLI_OPTS_HELP
     "%s";
 
@@ -38,6 +45,8 @@ typedef struct render_args {
     const char *scene, *outdir, *frames, *formats;
     int preview, view, view_count;
     int nth, count; /* this frame is the nth of count rendered (1-based) */
+    int report;
+    sp_render_report *rep; /* the HTML report, or NULL */
 } render_args;
 
 /* Mean depth of the visible points: where the view sweep focuses. */
@@ -74,32 +83,27 @@ static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float
     return sp_encode_write(ctx, d, fr, &eo, pp, n);
 }
 
-static sp_status write_view_sweep(sp_context *ctx, const sp_display *d, const float *fr,
-                                  double focus, int count, const char *path)
+/* Time since *t0 into the report's stage (if any); *t0 moves on. */
+static void stage_done(const render_args *ra, sp_rr_stage st, double *t0)
 {
-    sp_view_opts vo;
-    sp_view_opts_default(&vo);
-    vo.focus_mm = focus;
-    double lo, hi;
-    if (sp_view_zone(ctx, d, 0.0, vo.pupil_mm, &lo, &hi)) {
-        /* a display whose view zone is narrower than the pupil: the
-         * fringes are still good, only the sweep is impossible */
-        sp_warn(ctx, "%s not written: %s", path, ctx->error);
-        ctx->error[0] = '\0';
-        return SP_OK;
-    }
-    sp_status st;
-    sp_view_image *ims = calloc((size_t)count, sizeof *ims);
-    if (!ims)
-        return sp_fail(ctx, SP_ERR_NOMEM, "view sweep: out of memory");
-    st = sp_view_sweep(ctx, d, fr, &vo, SP_SWEEP_EYE, lo, hi, count, ims);
-    if (!st)
-        st = sp_view_write_gif(ctx, d, ims, count, path, SP_VIEW_WHITE_AUTO, SP_VIEW_GAMMA_AUTO,
-                               25);
-    for (int k = 0; k < count; k++)
-        sp_view_image_free(&ims[k]);
-    free(ims);
-    return st;
+    double t = sp_rr_now();
+    if (ra->rep)
+        sp_rr_stage_time(ra->rep, st, t - *t0);
+    *t0 = t;
+}
+
+/* The occlusion statistics line, for the log and the report. */
+static void report_stats(const render_args *ra, const sp_occlude_stats *st, int scanplanes)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = ra->rep ? open_memstream(&buf, &len) : NULL;
+    if (!m)
+        return;
+    sp_occ_cli_print_stats(m, st, scanplanes);
+    fclose(m);
+    sp_rr_stats(ra->rep, buf);
+    free(buf);
 }
 
 /* One frame: all outputs, or an error naming what failed. */
@@ -113,25 +117,43 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     sp_pointset ps;
     sp_occlude_stats st;
     memset(&st, 0, sizeof st);
-    sp_status s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
+    double t0 = sp_rr_now();
+    sp_status s = ra->rep ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
+    if (!s)
+        s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
+    else
+        memset(&ps, 0, sizeof ps);
+    stage_done(ra, SP_RR_OCCLUDE, &t0);
     if (!s) {
         snprintf(path, sizeof path, "%s.hiro", stem);
         s = sp_hiro_write(ctx, path, &ps, 0);
+        stage_done(ra, SP_RR_POINTS, &t0);
     }
-    if (!s)
+    if (!s) {
         s = sp_fringe_frame(ctx, d, &ps, fr);
-    if (!s)
+        stage_done(ra, SP_RR_FRINGE, &t0);
+    }
+    if (!s) {
         s = write_fringes(ctx, d, fr, stem, ra->formats);
+        stage_done(ra, SP_RR_ENCODE, &t0);
+    }
     if (!s && ra->preview) {
         snprintf(base, sizeof base, "%s/preview.png", ra->outdir);
         sp_cli_frame_path(path, sizeof path, base, f);
         s = sp_preview_write_png(ctx, sc, NULL, f, path);
+        if (!s && ra->rep)
+            sp_rr_preview(ra->rep, path);
+        stage_done(ra, SP_RR_PREVIEW, &t0);
     }
     if (!s && ra->view && sp_pointset_count(&ps) > 0) {
-        snprintf(base, sizeof base, "%s/view.gif", ra->outdir);
-        sp_cli_frame_path(path, sizeof path, base, f);
-        s = write_view_sweep(ctx, d, fr, mean_depth(&ps), ra->view_count, path);
+        s = sp_render_views(ctx, d, fr, mean_depth(&ps), ra->view_count, ra->outdir, f,
+                            ra->rep);
+        stage_done(ra, SP_RR_VIEWS, &t0);
+    } else if (!s && ra->rep && ra->view) {
+        sp_rr_no_views(ra->rep, "no visible points in this frame");
     }
+    if (!s)
+        report_stats(ra, &st, d->scanplanes);
     if (!s && !ctx->quiet) {
         fprintf(stderr, "frame %d of %d (frame_%04d): ", ra->nth, ra->count, f);
         sp_occ_cli_print_stats(stderr, &st, d->scanplanes);
@@ -172,6 +194,8 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
             ra->preview = 0;
         } else if (!strcmp(a, "--no-view")) {
             ra->view = 0;
+        } else if (!strcmp(a, "--no-report")) {
+            ra->report = 0;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_usage(argv[0], "unknown option '%s'", a);
         } else if (!ra->scene) {
@@ -193,13 +217,25 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
     return 0;
 }
 
+/* The report of this run; a stale index.html of an earlier run in the same
+ * directory is removed first, so that a failed run leaves no report. */
+static sp_status start_report(sp_context *ctx, render_args *ra, const sp_display *d)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/index.html", ra->outdir);
+    remove(path);
+    if (!ra->report)
+        return SP_OK;
+    return sp_rr_create(ctx, &ra->rep, ra->outdir, ra->scene, d, ra->view ? ra->view_count : 0);
+}
+
 int sp_cmd_render(int argc, char **argv)
 {
     sp_cli_common c;
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -235,6 +271,11 @@ int sp_cmd_render(int argc, char **argv)
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }
+    if (start_report(ctx, &ra, d)) {
+        free(fr);
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
     ra.count = f1 - f0 + 1;
     for (int f = f0; f <= f1 && !rc; f++) {
         char label[64];
@@ -246,6 +287,9 @@ int sp_cmd_render(int argc, char **argv)
             rc = sp_cli_error(ctx);
     }
     sp_cli_progress_label(NULL);
+    if (!rc && ra.rep && sp_rr_write(ctx, ra.rep))
+        rc = sp_cli_error(ctx);
+    sp_rr_free(ra.rep);
     if (!rc) {
         sp_progress(ctx, "render", 1.0);
         if (!ctx->quiet)

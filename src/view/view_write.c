@@ -173,12 +173,13 @@ static sp_status write_png(sp_context *ctx, const sp_display *d, const sp_view_i
     float *g = malloc(sizeof(float) * (n ? n : 1));
     if (!g)
         return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
-    for (int j = 0; j < im->rows; j++)
-        for (int r = 0; r < rep; r++) {
-            float *row = g + ((size_t)j * rep + r) * im->cols;
-            for (int c = 0; c < im->cols; c++)
-                row[c] = tone(im->data[(size_t)j * im->cols + c], scale, gamma);
-        }
+    for (int j = 0; j < im->rows; j++) {
+        float *row = g + (size_t)j * rep * im->cols;
+        for (int c = 0; c < im->cols; c++)
+            row[c] = tone(im->data[(size_t)j * im->cols + c], scale, gamma);
+        for (int r = 1; r < rep; r++) /* the tone once per line, not per repeat */
+            memcpy(row + (size_t)r * im->cols, row, sizeof(float) * (size_t)im->cols);
+    }
     char v[4][64];
     snprintf(v[0], sizeof v[0], "%.9g", im->x_min_mm);
     snprintf(v[1], sizeof v[1], "%.9g", im->x_max_mm);
