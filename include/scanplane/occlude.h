@@ -75,11 +75,12 @@ typedef struct sp_occlude_opts {
                               hash of (seed, scanplane, index): reproducible
                               and thread-count independent.  0: phase 0.     */
     unsigned long long seed; /* phase seed (default 1)                       */
-    int accelerate;        /* 1 (default): masks sorted by depth, masks
-                              outside the point's cone skipped, early exit
-                              when a point is fully occluded.  0: the plain
-                              all-pairs loop (same output; for checking and
-                              benchmarks).                                   */
+    int accelerate;        /* 1 (default): the exact hierarchical path
+                              (occlude_fast.c, docs/occlude.md): a tree of
+                              each scanplane's masks walked once per group
+                              of nearby points.  0: the plain all-pairs loop,
+                              every point against every mask (the reference;
+                              identical output).                              */
 } sp_occlude_opts;
 
 void sp_occlude_opts_default(sp_occlude_opts *o);
@@ -91,9 +92,15 @@ typedef struct sp_occlude_stats {
     size_t points_culled;  /* removed in stage 2                            */
     size_t points_dropped; /* removed in stage 6 (fully occluded)           */
     size_t points_out;     /* written in stage 7                            */
+    size_t points_dense;   /* dense-surface points populated (docs/dense.md),
+                              before stage 2                                 */
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */
+    size_t nodes;          /* fast path: mask-tree nodes visited (per group)  */
+    size_t groups;         /* fast path: point groups walked                  */
+    size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
+                              all threads (the output point set excluded)    */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */
@@ -105,9 +112,21 @@ typedef struct sp_mask {
                               (0 0 for a horizontal face)                    */
 } sp_mask;
 
+/* Where a mask's ends lie on its face's edges: end k (x_k, z_k) is on the
+ * mesh edge from vertex v[k][0] to v[k][1] (mesh-local indices) at
+ * parameter t[k] from the first, end = P[v0] + t (P[v1] - P[v0]); a vertex
+ * on the scanplane has v[k][0] == v[k][1] and t 0.  Lets dense surfaces
+ * interpolate vertex normals (Phong) and find model-space positions. */
+typedef struct sp_mask_edge {
+    int v[2][2];
+    double t[2];
+} sp_mask_edge;
+
 typedef struct sp_mask_line {
     int count, cap;
     sp_mask *v;            /* owned */
+    sp_mask_edge *edge;    /* owned; edge[i] belongs to v[i] (sp_slice_masks
+                              fills it; NULL in masks made by hand)          */
 } sp_mask_line;
 
 /* Masks of every scanplane: lines[j] is scanplane j. */
@@ -157,9 +176,12 @@ int sp_mask_shadow(double px, double pz, const sp_mask *m, double h_lo,
                    double h_hi, double eps, double *s0, double *s1);
 
 /*
- * Stage 5 for one emitter: union of the shadows of masks[0..n-1] (own
- * polygons skipped) into *occluded (cleared first; caller owns it).  The
- * plain all-pairs loop.  Returns SP_ERR_NOMEM on allocation failure.
+ * Stage 5 for one emitter: its occluded list -- the union of the shadows of
+ * masks[0..n-1] (own polygons skipped), seen from e's source ((x, z), or a
+ * facet's centre), and, when e->nregions >= 0, of the parts of the hologram
+ * outside e's input regions -- into *occluded (cleared first; caller owns
+ * it), merged within merge_tol_mm.  The plain all-pairs loop.  Returns
+ * SP_ERR_NOMEM on allocation failure.
  */
 sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
                            const sp_mask *masks, int n,
@@ -168,8 +190,19 @@ sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
 /*
  * Stages 5-7 for all lines: pts (from stages 1-2) against masks -> *out
  * (initialised by the call; free with sp_pointset_free) holding the visible
- * points, each with nregions >= 1 visible regions within its contribution
- * range (sp_emitter_range).  Parallel over scanplanes.  stats may be NULL.
+ * points in their input order, each a copy of its input emitter with
+ * nregions >= 1 visible regions within its visibility span (the hologram,
+ * or with range_only its contribution range, sp_emitter_range).
+ * Input regions: an emitter with nregions >= 0 brings its visibility before
+ * occlusion; its output regions are those regions minus the shadows (the
+ * hologram outside them counts as occluded; nregions 0 drops it); -1 means
+ * the whole line.  A facet is projected from its centre.  Own polygons
+ * (polygon[0], polygon[1]) never occlude.  o->accelerate picks the fast
+ * path or the all-pairs loop; both give the same output.  Parallel over
+ * scanplanes (and within a scanplane when there are few); the output does
+ * not depend on the thread count.  Regions live in out's per-line arenas.
+ * masks may be NULL (no occluders).  stats may be NULL; its counts are
+ * added to.
  */
 sp_status sp_occlude_lines(sp_context *ctx, const sp_display *d,
                            const sp_pointset *pts, const sp_maskset *masks,
@@ -183,9 +216,16 @@ sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
                             sp_occlude_stats *stats);
 
 /*
- * All seven stages on frame `frame` of a scene (every object, whatever its
- * representation, is treated as a wireframe).  d: the display to use (NULL:
- * sc->display).  *out initialised by the call; free with sp_pointset_free.
+ * Frame `frame` of a scene -> visible emitters.  Each object gives emitters
+ * by its representation: wireframe objects points on their edges (stages 1
+ * and 2), dense ones shaded points on their faces (dense.h; anisotropic and
+ * microfacet objects are wireframes until their stages exist).  Every
+ * object's faces are masks (stages 3-4) that occlude every point of its
+ * scanplane (stages 5-7), except points of `occlusion: plane` objects,
+ * which keep their polygon-plane limit only.  Wireframe points use o->seed
+ * and o->random_phase, dense points the scene's random_seed and their
+ * `surface:` keys.  d: the display to use (NULL: sc->display).  *out
+ * initialised by the call; free with sp_pointset_free.
  */
 sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                            const sp_display *d, int frame,

@@ -106,6 +106,8 @@ sp_status sp_scene_default(sp_context *ctx, sp_scene *sc)
         sp_material_default(&o->material);
         memcpy(o->material.color, grey[i], sizeof grey[i]);
         o->representation = SP_REPR_WIREFRAME;
+        sp_surface_default(&o->surface);
+        o->surface.smooth_normals = 0; /* a cube's faces are flat */
         snprintf(o->source, sizeof o->source, "shape cube");
         snprintf(o->up, sizeof o->up, "y");
         o->fit_scale = 1.0;
