@@ -53,6 +53,9 @@ static const char HELP[] =
     "                     linear: white = the maximum, gamma 1 (the .npy always\n"
     "                       holds the linear intensities)\n"
     "  --gamma G          override the tone's gamma\n"
+    "  --backend B        fast (default: line spectra shared by the views of a\n"
+    "                     sweep, the eye's sum as an FFT convolution) or reference\n"
+    "                     (the direct sums, one view at a time); same images\n"
     "%s";
 
 typedef struct view_args {
