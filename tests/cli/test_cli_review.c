@@ -90,19 +90,22 @@ TEST(demo_and_view_say_what_they_wrote)
 
 TEST(help_lists_backend_only_where_fringes_are_computed)
 {
-    const char *with[] = {"render", "fringe", "demo"};
-    const char *without[] = {"occlude", "view", "preview"};
-    for (int k = 0; k < 3; k++) {
+    /* view: its backend picks the fast (shared-spectrum) or the direct path */
+    const char *with[] = {"render", "fringe", "demo", "view"};
+    const char *without[] = {"occlude", "occlude", "preview"};
+    for (int k = 0; k < 4; k++) {
         char a[64];
         snprintf(a, sizeof a, "%s --help", with[k]);
         CHECK_MSG(run(a) == 0 && output_has("--backend B") && output_has("--threads N"), "%s",
                   with[k]);
+        if (k == 3)
+            break;
         snprintf(a, sizeof a, "%s --help", without[k]);
         CHECK_MSG(run(a) == 0 && !strstr(output(), "--backend B") &&
                       output_has("--display FILE"),
                   "%s", without[k]);
         /* still accepted, with no effect */
-        CHECK_MSG(run(k == 1 ? "view --backend reference --help" : "preview --backend fast --help")
+        CHECK_MSG(run(k == 1 ? "occlude --backend reference --help" : "preview --backend fast --help")
                       == 0,
                   "%s", without[k]);
     }
