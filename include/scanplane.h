@@ -341,6 +341,20 @@ typedef struct sp_amplitude {
                             line's arena (sp_pointset_add copies them)     */
 } sp_amplitude;
 
+/*
+ * The SP_AMP_KNOTS interpolant (docs/fringe.md "Knotted amplitudes"): the
+ * amplitude at fraction w of the contribution range (0 at x_lo, 1 at x_hi)
+ * of knots[0..nknots-1] -- a uniform cubic Hermite spline through the knots
+ * with central-difference slopes and one-sided second-order slopes at the
+ * ends (the straight line for 2 knots).  NaN for fewer than 2 knots.
+ */
+double sp_amp_knots_eval(const double *knots, int nknots, double w);
+/* Its error bound for knots sampled from a smooth amplitude f across a
+ * range of range_mm: D^3/12 max|f'''| + D^4/384 max|f''''| with D =
+ * range_mm / (nknots - 1) (derivatives per mm; docs/fringe.md). */
+double sp_amp_knots_error_bound(int nknots, double range_mm, double max_d3,
+                                double max_d4);
+
 /* What kind of source an emitter is. */
 typedef enum sp_emitter_kind {
     SP_EMIT_POINT = 0,   /* a point source at (x, z)                          */

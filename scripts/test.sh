@@ -18,6 +18,6 @@ cmake --build build-san -j "$jobs"
 # what clang builds: hold it to the reference too, where clang is installed.
 if command -v clang >/dev/null 2>&1; then
   CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DSP_WERROR=ON >/dev/null
-  cmake --build build-clang -j "$jobs" --target test_fringe test_fringe_fast test_fringe_frame test_fringe_kernel
-  (cd build-clang && ctest --output-on-failure -R '^fringe/test_fringe(_fast|_frame|_kernel)?$')
+  cmake --build build-clang -j "$jobs" --target test_fringe test_fringe_fast test_fringe_frame test_fringe_kernel test_fringe_knots
+  (cd build-clang && ctest --output-on-failure -R '^fringe/test_fringe(_fast|_frame|_kernel|_knots)?$')
 fi

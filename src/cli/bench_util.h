@@ -33,6 +33,10 @@ void sp_bench_load(char *buf, size_t n);
  * their fraction of peak; `updates`: point-sample updates per frame. */
 int sp_bench_kernels(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                      float *frame, double updates, int quick);
+/* The recurrence on the scene with knotted amplitudes, as a fraction of
+ * its constant-amplitude rate. */
+int sp_bench_knots(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                   float *frame, int quick);
 /* Both kernels per instruction-set build on nl lines. */
 void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                             int nl);

@@ -269,7 +269,8 @@ static int run_fringe_bench(sp_cli_common *c, const bench_opts *o)
     bench_result res = {(double)frame_updates, (double)ref_updates, t_ref, t_fast_1,
                         t_fast_n, emax, emean, nref, threads};
     print_results(d, o, &res);
-    if (sp_bench_kernels(&c->ctx, d, &ps, frame, (double)frame_updates, o->quick))
+    if (sp_bench_kernels(&c->ctx, d, &ps, frame, (double)frame_updates, o->quick) ||
+        sp_bench_knots(&c->ctx, d, &ps, frame, o->quick))
         goto done;
     if (!o->quick)
         sp_bench_kernel_builds(&c->ctx, d, &ps, d->scanplanes < 8 ? d->scanplanes : 8);

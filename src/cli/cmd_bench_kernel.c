@@ -143,3 +143,55 @@ void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_point
     }
     free(line);
 }
+
+/* The scene again with every point's amplitude as 16 knots (a smooth bump
+ * across its range, the kind a view-dependent shading would give). */
+static sp_status knotted_copy(const sp_pointset *ps, sp_pointset *out)
+{
+    enum { NK = 16 };
+    double knots[NK];
+    sp_status st = sp_pointset_init(out, ps->nlines);
+    for (int j = 0; j < ps->nlines && !st; j++)
+        for (int i = 0; i < ps->lines[j].count && !st; i++) {
+            sp_emitter e = ps->lines[j].pts[i];
+            for (int k = 0; k < NK; k++)
+                knots[k] = e.amplitude * (0.6 + 0.4 * sin(M_PI * k / (NK - 1.0)));
+            e.amp.kind = SP_AMP_KNOTS;
+            e.amp.nknots = NK;
+            e.amp.knots = knots;
+            st = sp_pointset_add(out, j, &e);
+        }
+    return st;
+}
+
+int sp_bench_knots(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                   float *frame, int quick)
+{
+    sp_pointset pk;
+    if (knotted_copy(ps, &pk)) {
+        sp_pointset_free(&pk);
+        fprintf(stderr, "scanplane bench: no memory for the knotted scene\n");
+        return 1;
+    }
+    sp_context one = *ctx;
+    one.threads = 1;
+    one.backend = SP_BACKEND_FAST;
+    one.progress = NULL;
+    const sp_pointset *scenes[2] = {ps, &pk};
+    double best[2] = {HUGE_VAL, HUGE_VAL};
+    int reps = quick ? 3 : 5, rc = 0;
+    for (int r = 0; r < reps && !rc; r++)
+        for (int k = 0; k < 2 && !rc; k++) {
+            double c0 = sp_bench_cpu_s();
+            if (fr_fringe_frame_kernel(&one, d, scenes[k], FR_KERNEL_RECURRENCE, frame))
+                rc = sp_cli_error(&one);
+            double t = sp_bench_cpu_s() - c0;
+            best[k] = t < best[k] ? t : best[k];
+        }
+    if (!rc)
+        printf("  knotted amplitudes (SP_AMP_KNOTS, 16 knots a point), recurrence, 1 thread: "
+               "%.2f of the constant-amplitude rate (issue 9 asks >= 0.5)\n",
+               best[0] / best[1]);
+    sp_pointset_free(&pk);
+    return rc;
+}

@@ -203,13 +203,17 @@ void fr_work_free(fr_work *w)
     memset(w, 0, sizeof *w);
 }
 
-/* 1 when some emitter of the lines has a custom amplitude function. */
+/* 1 when some emitter of the lines needs a per-sample amplitude buffer:
+ * a custom function, knots, or a linear amplitude (the recurrence kernel
+ * fills those per sample). */
 static int any_custom(const sp_line *lines, int nlines)
 {
     for (int j = 0; j < nlines; j++)
-        for (int i = 0; i < lines[j].count; i++)
-            if (lines[j].pts[i].amp.kind == SP_AMP_CUSTOM)
+        for (int i = 0; i < lines[j].count; i++) {
+            sp_amp_kind k = lines[j].pts[i].amp.kind;
+            if (k == SP_AMP_CUSTOM || k == SP_AMP_KNOTS || k == SP_AMP_LINEAR)
                 return 1;
+        }
     return 0;
 }
 
@@ -280,6 +284,20 @@ static sp_status check_kind(sp_context *ctx, const sp_emitter *e, const char *wh
     return SP_OK;
 }
 
+/* Knots (SP_AMP_KNOTS): at least two, finite. */
+static sp_status check_knots(sp_context *ctx, const sp_emitter *e, const char *where, int i)
+{
+    if (e->amp.nknots < 2 || !e->amp.knots)
+        return sp_fail(ctx, SP_ERR_INVALID, "%semitter %d: a knotted amplitude needs at least "
+                       "2 knots (has %d%s)", where, i, e->amp.nknots,
+                       e->amp.knots ? "" : ", no knot array");
+    for (int k = 0; k < e->amp.nknots; k++)
+        if (!isfinite(e->amp.knots[k]))
+            return sp_fail(ctx, SP_ERR_RANGE, "%semitter %d: knot %d of the amplitude is not "
+                           "finite (%g)", where, i, k, e->amp.knots[k]);
+    return SP_OK;
+}
+
 sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
                                const sp_line *line, int row)
 {
@@ -312,8 +330,13 @@ sp_status sp_fringe_check_line(sp_context *ctx, const sp_display *d,
         if (e->amp.kind == SP_AMP_CUSTOM && !e->amp.fill)
             return sp_fail(ctx, SP_ERR_INVALID,
                            "%semitter %d: custom amplitude without a fill function", where, i);
+        if (e->amp.kind == SP_AMP_KNOTS) {
+            sp_status sk2 = check_knots(ctx, e, where, i);
+            if (sk2)
+                return sk2;
+        }
         if (e->amp.kind != SP_AMP_CONSTANT && e->amp.kind != SP_AMP_LINEAR &&
-            e->amp.kind != SP_AMP_CUSTOM)
+            e->amp.kind != SP_AMP_CUSTOM && e->amp.kind != SP_AMP_KNOTS)
             return sp_fail(ctx, SP_ERR_INVALID, "%semitter %d: unknown amplitude kind %d",
                            where, i, (int)e->amp.kind);
         sp_status st = check_regions(ctx, e, where, i);

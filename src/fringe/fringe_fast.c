@@ -117,6 +117,7 @@
  */
 #include "fringe/fringe.h"
 #include "fringe/fringe_fast_internal.h"
+#include "fringe/fringe_knots.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -174,7 +175,9 @@ void fr_emit_init(const fr_setup *s, const fr_runs *it, fr_emit *em)
     em->w_r = s->alpha == -1.0;
     em->w_sqrt = s->alpha == -0.5;
     em->w_one = s->alpha == 0.0;
-    em->amp0 = e->amp.kind == SP_AMP_CUSTOM ? 1.0 : e->amplitude;
+    /* Custom and knotted amplitudes are multiplied in per sample. */
+    em->amp0 = e->amp.kind == SP_AMP_CUSTOM || e->amp.kind == SP_AMP_KNOTS ? 1.0
+                                                                          : e->amplitude;
     em->slope = e->amp.kind == SP_AMP_LINEAR && it->x_hi > it->x_lo
                     ? (e->amp.a_end - e->amplitude) / (it->x_hi - it->x_lo)
                     : 0.0;
@@ -565,7 +568,27 @@ typedef void (*rc_run_fn)(const fr_setup *, const fr_emit *, int, int, int, fr_w
 typedef struct rc_kernels {
     int W;
     rc_run_fn run[2][2]; /* [full][custom] */
+    sp_amp_fill_fn fill; /* knotted and linear amplitudes per sample     */
 } rc_kernels;
+
+/*
+ * The per-sample amplitude of knotted (the interpolant, fringe_knots.h) and
+ * linear emitters: the recurrence multiplies it in like a custom amplitude
+ * (exactly, rather than folding it into the block's fall-off cubic).
+ */
+static inline __attribute__((always_inline)) void
+rc_fill_body(const sp_emitter *e, double x_lo, double x_hi, double x_first, double dx,
+             int n, float *restrict out)
+{
+    if (e->amp.kind == SP_AMP_KNOTS) {
+        fr_knots_fill_body(e->amp.knots, e->amp.nknots, x_lo, x_hi, x_first, dx, n, out);
+        return;
+    }
+    double a0 = fr_linear_amplitude(e, x_lo, x_hi, x_first);
+    double da = fr_linear_amplitude(e, x_lo, x_hi, x_first + dx) - a0;
+    for (int k = 0; k < n; k++)
+        out[k] = (float)(a0 + k * da);
+}
 
 #define RC_DEFINE_RUN(sfx, ATTR, W, NT, NF, FULL, CUSTOM)                       \
     ATTR static void rc_run_##sfx##_##FULL##CUSTOM(const fr_setup *s,          \
@@ -579,9 +602,17 @@ typedef struct rc_kernels {
     RC_DEFINE_RUN(sfx, ATTR, W, NT, NF, 0, 1)                                   \
     RC_DEFINE_RUN(sfx, ATTR, W, NT, NF, 1, 0)                                   \
     RC_DEFINE_RUN(sfx, ATTR, W, NT, NF, 1, 1)                                   \
+    ATTR static void rc_fill_##sfx(const sp_emitter *e, const void *params,     \
+                                   double x_lo, double x_hi, double x_first,    \
+                                   double dx, int n, float *out)                \
+    {                                                                          \
+        rc_fill_body(e, x_lo, x_hi, x_first, dx, n, out);                      \
+    }                                                                          \
     static const rc_kernels rc_kernels_##sfx = {                               \
-        W, {{rc_run_##sfx##_00, rc_run_##sfx##_01},                             \
-            {rc_run_##sfx##_10, rc_run_##sfx##_11}}};
+        W,                                                                     \
+        {{rc_run_##sfx##_00, rc_run_##sfx##_01},                                \
+         {rc_run_##sfx##_10, rc_run_##sfx##_11}},                               \
+        rc_fill_##sfx};
 
 /* The baseline build: SSE2 on x86-64, plain C elsewhere. */
 RC_DEFINE_KERNELS(base, , 8, NEWTON_8, NEWTON_8F)
@@ -618,19 +649,24 @@ static void recurrence_run(const fr_setup *s, const rc_kernels *kt, const fr_emi
                            int jmax, int i0, int n, fr_work *w)
 {
     const sp_emitter *e = em->e;
-    int custom = e->amp.kind == SP_AMP_CUSTOM;
+    sp_amp_kind kind = e->amp.kind;
+    int custom = kind == SP_AMP_CUSTOM || kind == SP_AMP_KNOTS || kind == SP_AMP_LINEAR;
+    fr_emit unit = *em;
     if (custom) {
         /* Sample i at amp[i - A], A = i0 rounded down to the W grid (rc_run);
          * the masked lanes before and after the run read zeros. */
         int head = i0 % kt->W;
         for (int i = 0; i < head; i++)
             w->amp[i] = 0.0f;
-        e->amp.fill(e, e->amp.params, em->x_lo, em->x_hi, fr_sample_x(s, i0), s->pitch,
-                    n, w->amp + head);
+        (kind == SP_AMP_CUSTOM ? e->amp.fill : kt->fill)(e, e->amp.params, em->x_lo,
+                                                         em->x_hi, fr_sample_x(s, i0),
+                                                         s->pitch, n, w->amp + head);
         for (int i = head + n; i < head + n + kt->W; i++)
             w->amp[i] = 0.0f;
+        unit.amp0 = 1.0; /* the block polynomial is the fall-off alone */
+        unit.slope = 0.0;
     }
-    kt->run[s->full != 0][custom](s, em, i0, n, jmax, w);
+    kt->run[s->full != 0][custom](s, &unit, i0, n, jmax, w);
 }
 
 void fr_accumulate_fast(const fr_setup *s, const sp_line *line, fr_work *w)

@@ -63,6 +63,7 @@
  */
 #include "fringe/fringe.h"
 #include "fringe/fringe_fast_internal.h"
+#include "fringe/fringe_knots.h"
 
 #include <math.h>
 
@@ -272,13 +273,16 @@ void fr_horner_run(const fr_setup *s, int isa, const fr_emit *em, int i0, int n,
 {
     const fr_kernels *kt = kernels_for(isa);
     const sp_emitter *e = em->e;
-    int custom = e->amp.kind == SP_AMP_CUSTOM;
+    /* Knots are filled per sample and multiplied in like a custom amplitude
+     * (fr_emit_init makes the block amplitude 1 for both). */
+    int knots = e->amp.kind == SP_AMP_KNOTS;
+    int custom = e->amp.kind == SP_AMP_CUSTOM || knots;
     /* Even widths (256 at most) keep the vector loop free of remainders;
      * offsets m = -len/2 .. len - 1 - len/2 stay within +-H. */
     int width = em->half > 0 ? 2 * em->half : 1;
     if (custom)
-        e->amp.fill(e, e->amp.params, em->x_lo, em->x_hi, fr_sample_x(s, i0),
-                    s->pitch, n, w->amp);
+        (knots ? fr_knots_fill : e->amp.fill)(e, e->amp.params, em->x_lo, em->x_hi,
+                                              fr_sample_x(s, i0), s->pitch, n, w->amp);
     fr_chunk q;
     double xc[CHUNK];
     int start[CHUNK], len[CHUNK];

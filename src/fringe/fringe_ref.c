@@ -8,6 +8,7 @@
  * benchmark are measured against.  Reference: scanplane.h conventions.
  */
 #include "fringe/fringe_internal.h"
+#include "fringe/fringe_knots.h"
 
 #include <math.h>
 
@@ -31,6 +32,8 @@ static double run_amplitude(const fr_setup *s, const sp_emitter *e,
         return fr_linear_amplitude(e, it->x_lo, it->x_hi, fr_sample_x(s, i0 + k));
     case SP_AMP_CUSTOM:
         return custom[k];
+    case SP_AMP_KNOTS:
+        return fr_knots_eval(e, it->x_lo, it->x_hi, fr_sample_x(s, i0 + k));
     default:
         return e->amplitude;
     }

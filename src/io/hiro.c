@@ -8,11 +8,13 @@
  * Scanplanes follow in order; a point whose ordinal is 0 starts the next
  * scanplane (the first point of the file is in scanplane 0).  Extensions: '#'
  * comments, blank lines, the directive `scanplane J`, a five-field line
- * (visible everywhere, nregions = -1), `linear a_end` (SP_AMP_LINEAR), and
+ * (visible everywhere, nregions = -1), `linear a_end` (SP_AMP_LINEAR),
+ * `knots n a0 ... a(n-1)` (SP_AMP_KNOTS, hiro_knots.c) and
  * `facet x2 z2 [tilt psi]` (SP_EMIT_FACET, hiro_facet.c) at the end of the
- * point line or on the line after it.
+ * point line (a facet also on the line after it).
  */
 #include "scanplane.h"
+#include "core/suggest.h"
 #include "io/io_internal.h"
 
 #include <errno.h>
@@ -43,6 +45,8 @@ typedef struct {
     char what[64];
     long points, max_points;   /* points placed, and the limit point_count */
     sp_hiro_origin *origin;    /* NULL, or where each point's line is kept */
+    double *knots;             /* scratch for a point's knots (hiro_knots.c) */
+    long knots_cap;
 } hiro_reader;
 
 /* The name of field k (1-based) of a point line with nreg regions (-1:
@@ -170,7 +174,11 @@ static sp_status parse_regions(hiro_reader *r, int n, sp_extent *v)
     return SP_OK;
 }
 
-/* Fields after the regions: nothing, or `linear a_end`. */
+/* The words that may follow a point's numbers, for "did you mean". */
+static const char *const TAIL_WORDS[] = {"linear", "knots", "facet", NULL};
+
+/* Fields after the regions: nothing, `linear a_end`, `knots n a0 ...` or
+ * `facet x2 z2 [tilt psi]`. */
 static sp_status parse_tail(hiro_reader *r, int first, int nreg, sp_emitter *e)
 {
     char q[64];
@@ -178,11 +186,16 @@ static sp_status parse_tail(hiro_reader *r, int first, int nreg, sp_emitter *e)
         return SP_OK;
     if (!strcmp(r->tok[first - 1], "facet"))
         return sp_hiro_parse_facet(r->ctx, r->name, r->line, r->tok, r->ntok, first, e);
-    if (strcmp(r->tok[first - 1], "linear"))
-        return field_fail(r, first, nreg,
-                          "unexpected %s (after the regions only 'linear A_END' or "
-                          "'facet X2 Z2 [tilt PSI]' may follow)",
-                          quoted(r->tok[first - 1], q, sizeof q));
+    if (!strcmp(r->tok[first - 1], "knots"))
+        return sp_hiro_parse_knots(r->ctx, r->name, r->line, r->tok, r->ntok, first, e,
+                                   &r->knots, &r->knots_cap);
+    if (strcmp(r->tok[first - 1], "linear")) {
+        char why[256], hint[96];
+        sp_did_you_mean(r->tok[first - 1], TAIL_WORDS, NULL, hint, sizeof hint);
+        snprintf(why, sizeof why, "unexpected %%s%s (after the regions only 'linear A_END', "
+                 "'knots N A0 ...' or 'facet X2 Z2 [tilt PSI]' may follow)", hint);
+        return field_fail(r, first, nreg, why, quoted(r->tok[first - 1], q, sizeof q));
+    }
     if (first + 1 > r->ntok)
         return field_fail(r, first, nreg, "%s needs the amplitude at the high-x end",
                           "'linear'");
@@ -224,12 +237,20 @@ static sp_status parse_point(hiro_reader *r, sp_emitter *e, long *ordinal, sp_ex
                           "(got %s)", r->tok[2]);
     if (r->ntok == 5)
         return SP_OK; /* no region count: visible over the whole line */
-    if (!strcmp(r->tok[5], "linear") || !strcmp(r->tok[5], "facet"))
+    if (!strcmp(r->tok[5], "linear") || !strcmp(r->tok[5], "facet") ||
+        !strcmp(r->tok[5], "knots"))
         return parse_tail(r, 6, -2, e); /* no count, but an amplitude function or facet */
     long n;
     if ((s = parse_int(r, 6, 0, HIRO_MAX_REGIONS, &n))) {
         if (r->tok[5][0] == '-')
             return field_fail(r, 6, -1, "region count %s is negative", r->tok[5]);
+        if (sp_suggest(r->tok[5], TAIL_WORDS, NULL)) {
+            char q[64], why[256], hint[96];
+            sp_did_you_mean(r->tok[5], TAIL_WORDS, NULL, hint, sizeof hint);
+            snprintf(why, sizeof why, "%%s is neither a region count nor 'linear A_END', "
+                     "'knots N A0 ...' or 'facet X2 Z2 [tilt PSI]'%s", hint);
+            return field_fail(r, 6, -1, why, quoted(r->tok[5], q, sizeof q));
+        }
         return s;
     }
     if (r->ntok - 6 < 2 * n) {
@@ -382,7 +403,7 @@ static sp_status read_points(sp_context *ctx, FILE *f, const char *name, sp_poin
     sp_pointset_init(ps, 0);
     if (origin)
         memset(origin, 0, sizeof *origin);
-    hiro_reader r = {ctx, name ? name : "(stream)", 0, NULL, 0, 0, "", 0, 0, origin};
+    hiro_reader r = {ctx, name ? name : "(stream)", 0, NULL, 0, 0, "", 0, 0, origin, NULL, 0};
     r.max_points = (long)sp_limit(&ctx->limits, &ctx->limits.point_count);
     sp_lines lr;
     sp_lines_init(&lr, f, (size_t)(sp_limit(&ctx->limits, &ctx->limits.point_line_mb) *
@@ -442,6 +463,7 @@ static sp_status read_points(sp_context *ctx, FILE *f, const char *name, sp_poin
     sp_lines_free(&lr);
     free(regions);
     free(r.tok);
+    free(r.knots);
     if (s) {
         sp_pointset_free(ps);
         sp_hiro_origin_free(origin);
@@ -492,7 +514,7 @@ static sp_status check_emitter(sp_context *ctx, const char *name, int j, int i,
         why = "the linear amplitude's end value is not finite";
     else if (e->nregions < -1 || (e->nregions > 0 && !e->regions))
         why = "bad region count";
-    else
+    else if (!(why = sp_hiro_knots_problem(e, strict)))
         why = sp_hiro_facet_problem(e, strict);
     for (int k = 0; !why && k < e->nregions; k++) {
         const sp_extent *g = &e->regions[k];
@@ -538,6 +560,7 @@ static void write_point(FILE *f, int ordinal, const sp_emitter *e, int strict)
         fprintf(f, " %.17g %.17g", e->regions[k].start, e->regions[k].end);
     if (e->amp.kind == SP_AMP_LINEAR)
         fprintf(f, " linear %.17g", e->amp.a_end);
+    sp_hiro_write_knots(f, e);
     sp_hiro_write_facet(f, e);
     fputc('\n', f);
 }
@@ -552,7 +575,7 @@ sp_status sp_hiro_write_stream(sp_context *ctx, FILE *f, const char *name,
     if (!strict)
         fprintf(f, "# scanplane point file (Hiroshified, seed Appendix A, with extensions)\n"
                    "# ordinal x_mm z_mm phase_rad amplitude [n start_mm end_mm ...] "
-                   "[linear a_end | facet x2_mm z2_mm [tilt rad]]\n");
+                   "[linear a_end | knots n a0 ... | facet x2_mm z2_mm [tilt rad]]\n");
     int last = -1; /* the scanplane the reader would be in */
     for (int j = 0; j < ps->nlines; j++) {
         const sp_line *l = &ps->lines[j];

@@ -57,4 +57,16 @@ const char *sp_hiro_facet_problem(const sp_emitter *e, int strict);
 /* Append " facet X2 Z2 [tilt PSI]" for a facet; nothing for a point. */
 void sp_hiro_write_facet(FILE *f, const sp_emitter *e);
 
+/* Knotted amplitudes in point files (hiro_knots.c).  Parse `knots N a0 ...`
+ * starting at token `first` (1-based) into *e (SP_AMP_KNOTS, knots in
+ * *scratch, grown as needed and owned by the caller, to be copied by
+ * sp_pointset_add); errors "name:line: field N (what): ...". */
+sp_status sp_hiro_parse_knots(sp_context *ctx, const char *name, long line, char **tok,
+                              int ntok, int first, sp_emitter *e, double **scratch,
+                              long *cap);
+/* Why e's knots cannot be written (NULL when they can, or e has none). */
+const char *sp_hiro_knots_problem(const sp_emitter *e, int strict);
+/* Append " knots N a0 ... aN-1" for a knotted amplitude; nothing else. */
+void sp_hiro_write_knots(FILE *f, const sp_emitter *e);
+
 #endif
