@@ -92,8 +92,9 @@ typedef struct sp_occlude_stats {
     size_t points_culled;  /* removed in stage 2                            */
     size_t points_dropped; /* removed in stage 6 (fully occluded)           */
     size_t points_out;     /* written in stage 7                            */
-    size_t points_dense;   /* dense-surface points populated (docs/dense.md),
-                              before stage 2                                 */
+    size_t points_dense;   /* points emitted by dense objects (docs/dense.md:
+                              after view-zone culling and the plane limit,
+                              before stage 2)                                */
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */

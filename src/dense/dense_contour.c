@@ -2,11 +2,12 @@
  * dense_contour.c -- an object's obstructor masks in one scanplane ->
  * contours (chains of masks meeting end to end).
  *
- * Method: the 2n mask ends are sorted by x and clustered into nodes (ends
- * within DN_NODE_TOL_MM in x and z).  Faces that share an edge give
- * bit-identical crossing points (src/slice/slice_masks.c computes a
- * crossing with the edge's ends in a fixed order), so on a manifold mesh
- * each node of the cross-section joins exactly two masks.  Chains are
+ * Method: the 2n mask ends are sorted by (x, z) and equal ones are one
+ * node: faces that share an edge give bit-identical crossing points
+ * (src/slice/slice_masks.c computes a crossing with the edge's ends in a
+ * fixed order), so on a manifold mesh each node of the cross-section joins
+ * exactly two masks.  Ends left alone are joined to another lone end within
+ * DN_NODE_TOL_MM in x and z (faces that do not share vertices).  Chains are
  * traced from every node that does not (open ends, branch points), then
  * the remaining masks form closed loops.
  *
@@ -96,14 +97,21 @@ typedef struct chainer {
     unsigned char *used; /* [n] slot already in a contour          */
 } chainer;
 
-/* Nodes: ends sorted by x, each joined to an earlier end within the
- * tolerance in x and z. */
+/* Nodes.  Ends sorted by (x, z): faces that share an edge give bit-identical
+ * ends, so equal neighbours in that order are one node (linear).  The ends
+ * left alone (open boundaries, or faces whose shared ends differ by
+ * rounding) are then joined to another lone end within the tolerance in x
+ * and z, looking back along x among the lone ones only. */
 static sp_status make_nodes(chainer *c)
 {
     int ne = 2 * c->n;
     end_rec *e = malloc((size_t)ne * sizeof *e);
-    if (!e)
+    int *lone = malloc((size_t)ne * sizeof *lone);
+    if (!e || !lone) {
+        free(e);
+        free(lone);
         return SP_ERR_NOMEM;
+    }
     for (int s = 0; s < c->n; s++) {
         const sp_mask *m = &c->v[c->idx[s]];
         e[2 * s] = (end_rec){m->x0, m->z0, 2 * s};
@@ -111,13 +119,27 @@ static sp_status make_nodes(chainer *c)
     }
     qsort(e, (size_t)ne, sizeof *e, cmp_end);
     c->nnodes = 0;
-    for (int i = 0; i < ne; i++) {
-        int node = -1;
-        for (int j = i - 1; j >= 0 && e[i].x - e[j].x <= DN_NODE_TOL_MM && node < 0; j--)
-            if (fabs(e[i].z - e[j].z) <= DN_NODE_TOL_MM)
-                node = c->node_of[e[j].id];
-        c->node_of[e[i].id] = node >= 0 ? node : c->nnodes++;
+    int nlone = 0;
+    for (int i = 0; i < ne;) {
+        int k = i + 1;
+        while (k < ne && e[k].x == e[i].x && e[k].z == e[i].z)
+            k++;
+        for (int q = i; q < k; q++)
+            c->node_of[e[q].id] = c->nnodes;
+        if (k == i + 1)
+            lone[nlone++] = i; /* index into e, in x order */
+        c->nnodes++;
+        i = k;
     }
+    for (int a = 0; a < nlone; a++) {
+        const end_rec *ea = &e[lone[a]];
+        for (int b = a - 1; b >= 0 && ea->x - e[lone[b]].x <= DN_NODE_TOL_MM; b--)
+            if (fabs(ea->z - e[lone[b]].z) <= DN_NODE_TOL_MM) {
+                c->node_of[ea->id] = c->node_of[e[lone[b]].id];
+                break;
+            }
+    }
+    free(lone);
     free(e);
     return SP_OK;
 }

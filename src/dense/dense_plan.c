@@ -6,7 +6,8 @@
  * Only masks of faces with a horizontal normal component take part: a
  * horizontal face lying in a scanplane gives its boundary edges as masks
  * (they occlude), but they are the cross-sections of its neighbours too,
- * so populating them would double those points.
+ * so populating them would double those points.  Masks shorter than the
+ * node tolerance are left out too: their two ends are one node.
  */
 #include "dense/dense_plan.h"
 
@@ -49,6 +50,15 @@ size_t sp_dense_plan_count(const sp_dense_plan *plan)
     return n;
 }
 
+/* The masks of ob that get points: not those of horizontal faces, nor
+ * pieces shorter than the node tolerance (their neighbours' ends meet
+ * across them). */
+static int populated(const sp_dense_object *ob, const sp_mask *m)
+{
+    return m->object == ob->object && (m->nx != 0 || m->nz != 0) &&
+           hypot(m->x1 - m->x0, m->z1 - m->z0) > DN_NODE_TOL_MM;
+}
+
 /* Contours of object ob in scanplane j; *points = their point count. */
 static sp_status plan_line(const sp_dense_object *ob, const sp_mask_line *ml, dn_line *out,
                            size_t *points)
@@ -59,7 +69,7 @@ static sp_status plan_line(const sp_dense_object *ob, const sp_mask_line *ml, dn
         return SP_ERR_INVALID; /* masks made by hand, without their edges */
     int n = 0;
     for (int i = 0; i < ml->count; i++)
-        n += ml->v[i].object == ob->object && (ml->v[i].nx != 0 || ml->v[i].nz != 0);
+        n += populated(ob, &ml->v[i]);
     if (n == 0)
         return SP_OK;
     int *idx = malloc((size_t)n * sizeof *idx);
@@ -67,7 +77,7 @@ static sp_status plan_line(const sp_dense_object *ob, const sp_mask_line *ml, dn
         return SP_ERR_NOMEM;
     n = 0;
     for (int i = 0; i < ml->count; i++)
-        if (ml->v[i].object == ob->object && (ml->v[i].nx != 0 || ml->v[i].nz != 0))
+        if (populated(ob, &ml->v[i]))
             idx[n++] = i;
     sp_status st = dn_chain(ml->v, ml->edge, idx, n, ob->model, out);
     free(idx);

@@ -505,6 +505,76 @@ TEST(zero_phase)
     sp_scene_free(&sc);
 }
 
+/* A cube whose faces do not share vertices (24 vertex copies) chains into
+ * the same contours as the ordinary cube: the same points, phases and
+ * amplitudes (a mesh whose faces carry their own vertices, as many files
+ * do); and one whose copies are off by 1e-8 mm (rounding) joins across
+ * the gaps. */
+TEST(unshared_vertices)
+{
+    static const int f[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    char yaml[8192], verts[4096] = "", faces[1024] = "";
+    for (int pass = 0; pass < 2; pass++) {
+        verts[0] = faces[0] = '\0';
+        for (int p = 0; p < 6; p++) {
+            char buf[256];
+            snprintf(buf, sizeof buf, "%s[%d, %d, %d, %d]", p ? ", " : "", 4 * p, 4 * p + 1,
+                     4 * p + 2, 4 * p + 3);
+            strcat(faces, buf);
+            for (int k = 0; k < 4; k++) {
+                int i = f[p][k];
+                double e = pass ? 1e-8 * ((p * 4 + k) % 3 - 1) : 0;
+                snprintf(buf, sizeof buf, "%s[%.12g, %.12g, %.12g]", p || k ? ", " : "",
+                         (i & 1 ? 4 : -4) + e, (i & 2 ? 4 : -4) - e, (i & 4 ? 4 : -4) + e);
+                strcat(verts, buf);
+            }
+        }
+        snprintf(yaml, sizeof yaml,
+                 "objects:\n"
+                 "  - model: {shape: mesh, vertices: [%s], faces: [%s]}\n"
+                 "    transform: [{rotate: {axis: y, deg: 30}}, {translate: [0.3, 0.1, -35]}]\n"
+                 "    representation: dense\n"
+                 "    surface: {normals: flat, backface_cull: false, density_per_mm: 10.3}\n"
+                 "  - model: {shape: cube, size: 8}\n"
+                 "    transform: [{rotate: {axis: y, deg: 30}}, {translate: [0.3, 0.1, -35]}]\n"
+                 "    representation: dense\n"
+                 "    surface: {normals: flat, backface_cull: false, density_per_mm: 10.3}\n",
+                 verts, faces);
+        sp_scene sc;
+        if (du_scene("dense_unshared", yaml, &sc)) {
+            CHECK(0);
+            return;
+        }
+        sp_display d;
+        test_display(&d);
+        sp_pointset ps;
+        CHECK(du_populate(&sc, &d, 0, &ps) == SP_OK);
+        size_t n0 = 0, n1 = 0, matched = 0;
+        for (int j = 0; j < ps.nlines; j++) {
+            const sp_line *l = &ps.lines[j];
+            for (int a = 0; a < l->count; a++) {
+                if (l->pts[a].object != 0)
+                    continue;
+                n0++;
+                for (int b = 0; b < l->count; b++)
+                    if (l->pts[b].object == 1 && fabs(l->pts[b].x - l->pts[a].x) < 1e-7 &&
+                        fabs(l->pts[b].z - l->pts[a].z) < 1e-7) {
+                        matched++;
+                        break;
+                    }
+            }
+            for (int b = 0; b < l->count; b++)
+                n1 += l->pts[b].object == 1;
+        }
+        CHECK_MSG(n0 == n1 && n1 > 5000, "pass %d: %zu and %zu points", pass, n0, n1);
+        CHECK_MSG(matched == n0, "pass %d: %zu of %zu points where the shared cube has them",
+                  pass, matched, n0);
+        sp_pointset_free(&ps);
+        sp_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     RUN(even_spacing_across_edges);
@@ -515,5 +585,6 @@ int main(void)
     RUN(jitter);
     RUN(phases_stable);
     RUN(zero_phase);
+    RUN(unshared_vertices);
     return sp_test_summary();
 }
