@@ -94,6 +94,8 @@ typedef struct sp_occlude_stats {
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */
+    size_t points_cloud;   /* vertices of points objects (representation:
+                              points) placed on a scanplane, before stage 2 */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */

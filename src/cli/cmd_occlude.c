@@ -209,6 +209,8 @@ void sp_occ_cli_frame_path(char *buf, size_t n, const char *base, int frame)
 
 void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
 {
+    if (st->points_cloud)
+        fprintf(f, "%zu points from point clouds, ", st->points_cloud);
     fprintf(f, "%zu points from edges, %zu culled, %zu fully occluded, %zu written; "
                "%zu masks (%.1f per scanplane)",
             st->points_edges, st->points_culled, st->points_dropped, st->points_out,

@@ -4,6 +4,7 @@
  * from occlude.c so that code using only the mesh-level stages does not
  * need the scene library.
  */
+#include "occlude/occlude_cloud.h"
 #include "scanplane.h"
 
 #include <stdlib.h>
@@ -38,7 +39,7 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
             }
     }
     if (!st)
-        st = sp_occlude_meshes(ctx, d, m, n, o, out, stats);
+        st = sp_occlude_meshes_clouds(ctx, d, sc, m, n, o, out, stats); /* + point clouds */
     for (int i = 0; i < n; i++)
         sp_mesh_free(&m[i]);
     free(m);

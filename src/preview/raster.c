@@ -303,6 +303,47 @@ static void draw_volume(raster *r, const sp_display *d, double depth)
 }
 
 /* ---------------------------------------------------------------- */
+/* Point sources (representation: points)                            */
+/* ---------------------------------------------------------------- */
+
+/* Each vertex a depth-tested dot of 3 x 3 pixels (1 pixel below a
+ * 400-pixel-wide image), in the material colour times its intensity (the
+ * amplitude factor squared: a point has no surface to light), dimmed and
+ * reddened outside the scanplane slab as surfaces are. */
+static void draw_points(raster *r, const sp_mesh *m, const double *amp)
+{
+    int half = r->cam.width >= 400 ? 1 : 0;
+    for (int v = 0; v < m->nverts; v++) {
+        double u, w, pu, pv;
+        sp_vec3 p = m->vert[v];
+        if (!sp_preview_project(&r->cam, p, &pu, &pv))
+            continue;
+        w = r->cam.eye_z - p.z;
+        double a = amp ? amp[v] : 1.0;
+        int outside = fabs(p.y) > r->slab_half;
+        int cu = (int)floor(pu), cv = (int)floor(pv);
+        for (int dv = -half; dv <= half; dv++)
+            for (int du = -half; du <= half; du++) {
+                int x = cu + du, y = cv + dv;
+                if (x < 0 || y < 0 || x >= r->cam.width || y >= r->cam.height)
+                    continue;
+                size_t idx = (size_t)y * (size_t)r->cam.width + (size_t)x;
+                if (!(w < r->zbuf[idx]))
+                    continue;
+                r->zbuf[idx] = (float)w;
+                if (r->object)
+                    r->object[idx] = r->obj;
+                for (int k = 0; k < 3; k++) {
+                    u = (0.15 + 0.85 * a * a) * r->mat->color[k];
+                    if (outside)
+                        u = 0.35 * u + (k == 0 ? 0.2 : 0.0);
+                    r->color[3 * idx + (size_t)k] = (float)(u < 0 ? 0 : u > 1 ? 1 : u);
+                }
+            }
+    }
+}
+
+/* ---------------------------------------------------------------- */
 /* The frame                                                         */
 /* ---------------------------------------------------------------- */
 
@@ -374,6 +415,8 @@ sp_status sp_preview_render(sp_context *ctx, const sp_scene *sc,
         r.obj = o;
         for (int p = 0; !s && p < meshes[o].npolys; p++)
             draw_polygon(&r, &meshes[o], p);
+        if (!s && sc->objects[o].representation == SP_REPR_POINTS)
+            draw_points(&r, &meshes[o], sc->objects[o].point_amp);
         sp_progress(ctx, "preview", (o + 1.0) / (sc->nobjects + 1.0));
     }
     for (int o = 0; o < sc->nobjects && !s && v->wireframe; o++)

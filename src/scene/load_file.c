@@ -95,7 +95,7 @@ sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
     sp_import as;
     sp_status s = sp_model_import(ctx, path, aiProcess_JoinIdenticalVertices, &as);
     if (s)
-        return s;
+        return sp_meshless_explain(ctx, path, s, 0); /* point clouds: a clear message */
     sp_mesh_builder b;
     sp_mb_init(&b);
     load_stats st = {0, 0, 1};
@@ -103,7 +103,8 @@ sp_status sp_mesh_load_file(sp_context *ctx, const char *path, sp_mesh *out)
         s = append_mesh(ctx, path, &as.meshes[i], &b, &st);
     sp_import_free(&as);
     if (!s && b.m.npolys == 0)
-        s = sp_fail(ctx, SP_ERR_INVALID, "%s: the model has no polygons", path);
+        s = sp_meshless_explain(ctx, path, sp_fail(ctx, SP_ERR_INVALID, "%s: the model has no "
+                                                   "polygons", path), st.dropped_small);
     if (!s)
         s = weld_model(ctx, &b.m, &st);
     if (!s)

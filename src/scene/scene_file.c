@@ -535,7 +535,8 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
                                       sp_representation *r)
 {
     /* in the order of sp_representation */
-    static const char *const names[] = {"wireframe", "dense", "anisotropic", "microfacet", NULL};
+    static const char *const names[] = {"wireframe", "dense", "anisotropic", "microfacet",
+                                        "points", NULL};
     char buf[32];
     sp_status s = sp_yaml_text(pc->ctx, pc->path, n, "representation", buf, sizeof buf);
     if (s)
@@ -563,10 +564,16 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "name")) &&
         (s = sp_yaml_text(pc->ctx, pc->path, v, "name", o->name, sizeof o->name)))
         return s;
+    if ((v = lookup(n, "representation")) &&
+        (s = parse_representation(pc, v, &o->representation)))
+        return s;
     if (!(v = lookup(n, "model")))
         return sp_yaml_fail(pc->ctx, SP_ERR_PARSE, pc->path, n, "an object needs 'model:'");
-    if ((s = parse_model(pc, v, &o->model)) ||
-        (s = sp_scene_object_conventions(pc->ctx, pc->path, n, o))) /* up:, fit: */
+    if (o->representation == SP_REPR_POINTS && fy_node_is_scalar(v))
+        s = sp_scene_points_file(pc->ctx, pc->path, v, o); /* a point cloud */
+    else if (!(s = parse_model(pc, v, &o->model)) && o->representation == SP_REPR_POINTS)
+        o->model.npolys = 0; /* a shape as points: its vertices */
+    if (s || (s = sp_scene_object_conventions(pc->ctx, pc->path, n, o))) /* up:, fit: */
         return s;
     if ((v = lookup(n, "transform")) &&
         (s = parse_steps(pc, v, "transform", &o->steps, &o->nsteps)))
@@ -574,9 +581,6 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "animate")) && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
         return s;
     if ((v = lookup(n, "material")) && (s = parse_material(pc, v, &o->material)))
-        return s;
-    if ((v = lookup(n, "representation")) &&
-        (s = parse_representation(pc, v, &o->representation)))
         return s;
     return SP_OK;
 }

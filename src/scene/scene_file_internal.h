@@ -21,4 +21,12 @@
 sp_status sp_scene_object_conventions(sp_context *ctx, const char *path,
                                       struct fy_node *object, sp_object *o);
 
+/*
+ * `model: FILE` of an object with `representation: points`: the file's
+ * points into o->model (vertices only) and their amplitude factors into
+ * o->point_amp (pointcloud.c).  FILE is relative to the scene file.
+ */
+sp_status sp_scene_points_file(sp_context *ctx, const char *path, struct fy_node *model,
+                               sp_object *o);
+
 #endif

@@ -36,4 +36,23 @@ double sp_mesh_diagonal(const sp_mesh *m);
  * directional light; *sc zeroed first. */
 sp_status sp_scene_init_defaults(sp_context *ctx, sp_scene *sc);
 
+/*
+ * A point cloud (pointcloud.c): the points of a PLY, XYZ or OBJ file (our
+ * own readers) or of any other model file (the guarded Assimp import) as
+ * a mesh of vertices without polygons, and *amp (malloc'd, nverts values
+ * in [0, 1], or NULL when the file has no intensity or colour channel)
+ * the amplitude factor of each point.  docs/scene.md, "Point clouds".
+ */
+sp_status sp_pointcloud_load(sp_context *ctx, const char *path, sp_mesh *out, double **amp);
+
+/* What a PLY, OBJ or XYZ file holds (points, faces), for messages about
+ * files without polygons.  Returns 0 when it cannot tell. */
+int sp_pointcloud_probe(const char *path, int *points, int *faces);
+
+/* The error for a model file that brings no polygons (status s, message in
+ * ctx->error; `primitives`: point and line primitives it had): a clear
+ * message for point clouds and meshless or orphan-mesh files, pointing to
+ * `representation: points'; other errors are returned unchanged. */
+sp_status sp_meshless_explain(sp_context *ctx, const char *path, sp_status s, int primitives);
+
 #endif

@@ -92,3 +92,22 @@ sp_status sp_scene_object_conventions(sp_context *ctx, const char *path,
         return s;
     return SP_OK;
 }
+
+sp_status sp_scene_points_file(sp_context *ctx, const char *path, struct fy_node *model,
+                               sp_object *o)
+{
+    char buf[1024], full[2048];
+    sp_status s = sp_yaml_text(ctx, path, model, "model", buf, sizeof buf);
+    if (s)
+        return s;
+    const char *slash = strrchr(path, '/');
+    int dir = buf[0] == '/' || !slash ? 0 : (int)(slash - path + 1);
+    snprintf(full, sizeof full, "%.*s%s", dir, path, buf);
+    s = sp_pointcloud_load(ctx, full, &o->model, &o->point_amp);
+    if (s) {
+        char msg[SP_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", ctx->error);
+        return sp_yaml_fail(ctx, s, path, model, "%s", msg);
+    }
+    return SP_OK;
+}

@@ -1,0 +1,2 @@
+objects:
+  - model: cloud_only.xyz

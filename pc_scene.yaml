@@ -1,0 +1,3 @@
+objects:
+  - model: no_such_cloud.xyz
+    representation: points
