@@ -155,6 +155,89 @@ void sp_scene_object_xform(const sp_scene *sc, int obj, int frame,
                            sp_xform *out);
 
 /* ------------------------------------------------------------------ */
+/* The imaged volume (src/scene/volume.c; docs/scene.md, "The imaged   */
+/* volume")                                                            */
+/* ------------------------------------------------------------------ */
+
+/*
+ * The part of space a display images.  A point P = (x, y, z) is inside when
+ *   1. it lies behind the hologram within the stated depth range:
+ *      z_min <= z < z_max (z_max <= 0; the occlusion options' --z-min,
+ *      --z-max; default all of z < 0);
+ *   2. it lies on a scanplane: within half a spacing of one, i.e.
+ *      -M s / 2 < y < M s / 2 (M scanplanes, spacing s): the points of an
+ *      object go to the scanplane nearest to them;
+ *   3. it is within the stated x range x_min <= x <= x_max (--x-min,
+ *      --x-max; default unlimited);
+ *   4. it is seen from the view zone through the hologram window: some
+ *      hologram position h in the window [-W/2, W/2] both lies in P's
+ *      Nyquist interval (the point can send light through h at a
+ *      frequency the display shows) and sends that ray on to an eye in the
+ *      view zone [e_lo, e_hi] at the viewer distance D: the ray from P
+ *      through h reaches z = D at x = h + (h - x) D / |z|, so these h form
+ *      [(e_lo |z| + x D) / (|z| + D), (e_hi |z| + x D) / (|z| + D)].  The
+ *      view zone is where the display's Nyquist band, seen from the
+ *      hologram centre, reaches at D (as sp_view_zone with a pupil of 0;
+ *      directions within 82 degrees of the axis).
+ * A point outside is placed by the first condition it fails, in the order
+ * of the enum below.
+ */
+typedef enum sp_volume_where {
+    SP_VOL_INSIDE = 0,
+    SP_VOL_FRONT,    /* z >= z_max: in front of the hologram (or of the range) */
+    SP_VOL_DEEP,     /* z < z_min: behind the stated depth range              */
+    SP_VOL_ABOVE,    /* above every scanplane                                 */
+    SP_VOL_BELOW,    /* below every scanplane                                 */
+    SP_VOL_LEFT,     /* left of the window seen from the view zone (or x_min) */
+    SP_VOL_RIGHT,    /* right of it (or x_max)                                */
+    SP_VOL_NWHERE
+} sp_volume_where;
+
+typedef struct sp_volume {
+    double window_lo, window_hi; /* hologram extent on z = 0, mm              */
+    double y_lo, y_hi;           /* scanplane stack: -M s / 2, +M s / 2        */
+    double z_min, z_max;         /* depth range, z_max <= 0                    */
+    double x_min, x_max;         /* stated x range                             */
+    double eye_lo, eye_hi;       /* view zone: eye x at the viewer distance    */
+    double eye_z;                /* the viewer distance D                      */
+} sp_volume;
+
+/* The imaged volume of display d with the stated depth and x ranges (use
+ * -HUGE_VAL, 0, -HUGE_VAL, HUGE_VAL for none).  z_max > 0 is taken as 0. */
+void sp_volume_make(const sp_display *d, double z_min, double z_max, double x_min,
+                    double x_max, sp_volume *v);
+/* Where p is.  When h_lo/h_hi are not NULL and p is inside, they receive
+ * the hologram positions through which the view zone sees it. */
+sp_volume_where sp_volume_locate(const sp_display *d, const sp_volume *v, sp_vec3 p,
+                                 double *h_lo, double *h_hi);
+/* "inside", "in front of the hologram", "behind the depth range", "above
+ * every scanplane", "below every scanplane", "beside the window, to its
+ * left", "beside the window, to its right". */
+const char *sp_volume_where_text(sp_volume_where w);
+
+/* What `scanplane info` reports for one object at one frame. */
+typedef struct sp_object_report {
+    int nverts, npolys;
+    int polys_by_size[3];  /* triangles, quads, larger polygons             */
+    sp_vec3 lo, hi;        /* bounding box after placement (world, mm)      */
+    int plane_first, plane_last; /* scanplane rows it spans (row 0 = top):
+                              those whose cell y_j +- s/2 meets [lo.y,
+                              hi.y]; -1 -1 for none                         */
+    size_t points;         /* the points judged against the volume: a points
+                              object's vertices; for polygons its vertices
+                              and points along its edges at most one
+                              scanplane spacing apart (capped at 2e6 a
+                              model by widening the step), the points a
+                              wireframe hologram is made of               */
+    size_t where[SP_VOL_NWHERE]; /* how many of them are where: [0] inside */
+} sp_object_report;
+
+/* Reports of every object of sc at `frame` against v (out[sc->nobjects],
+ * caller-allocated). */
+sp_status sp_scene_report(sp_context *ctx, const sp_scene *sc, const sp_display *d,
+                          int frame, const sp_volume *v, sp_object_report *out);
+
+/* ------------------------------------------------------------------ */
 /* Transforms                                                          */
 /* ------------------------------------------------------------------ */
 

@@ -16,6 +16,7 @@ int sp_cmd_preview(int argc, char **argv);
 int sp_cmd_occlude(int argc, char **argv);
 int sp_cmd_render(int argc, char **argv);
 int sp_cmd_view(int argc, char **argv);
+int sp_cmd_info(int argc, char **argv);
 
 /* The occlusion part of `scanplane bench` (cmd_bench_occlude.c). */
 int sp_bench_occlusion(sp_context *ctx, int quick);

@@ -4,6 +4,7 @@
  * the work is sp_occlude_scene.
  */
 #include "cli/cli.h"
+#include "cli/cli_volume.h"
 #include "occlude/occlude_cli.h"
 
 #include <math.h>
@@ -25,6 +26,7 @@ static const char HELP[] =
     "                     (FILE without its extension)\n"
     OCC_CLI_OPTS_HELP
     "  --strict           write the seed's point-file format only\n"
+    SP_CLI_ALLOW_EMPTY_HELP
     "%s";
 
 int sp_cmd_occlude(int argc, char **argv)
@@ -34,7 +36,7 @@ int sp_cmd_occlude(int argc, char **argv)
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
     const char *scene = NULL, *out = NULL;
-    int frame = 0, all = 0, strict = 0;
+    int frame = 0, all = 0, strict = 0, allow_empty = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int r = sp_cli_common_arg(&c, argc, argv, &i);
@@ -61,6 +63,8 @@ int sp_cmd_occlude(int argc, char **argv)
             all = 1;
         } else if (!strcmp(a, "--strict")) {
             strict = 1;
+        } else if (!strcmp(a, "--allow-empty")) {
+            allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_usage(argv[0], "unknown option '%s'", a);
         } else if (!scene) {
@@ -88,6 +92,11 @@ int sp_cmd_occlude(int argc, char **argv)
         return sp_cli_error(ctx);
     }
     int f0 = all ? 0 : frame, f1 = all ? sc.frames - 1 : frame, rc = 0;
+    /* before anything is written: refuse frames that image nothing */
+    if (sp_cli_volume_check(ctx, &sc, &c.display, &o, f0, f1, allow_empty)) {
+        sp_scene_free(&sc);
+        return 1;
+    }
     for (int f = f0; f <= f1 && !rc; f++) {
         char path[4096];
         if (all)

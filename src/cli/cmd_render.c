@@ -6,6 +6,7 @@
  * command).  Argument parsing, file naming and progress only.
  */
 #include "cli/cli.h"
+#include "cli/cli_volume.h"
 #include "occlude/occlude_cli.h"
 
 #include <math.h>
@@ -32,12 +33,14 @@ static const char HELP[] =
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
     "  --view-count N     eye positions in each view sweep (default 7)\n"
+    SP_CLI_ALLOW_EMPTY_HELP
     OCC_CLI_OPTS_HELP
     "%s";
 
 typedef struct render_args {
     const char *scene, *outdir, *frames, *formats;
     int preview, view, view_count;
+    int allow_empty; /* --allow-empty: write frames that image nothing */
 } render_args;
 
 static int parse_frames(const char *spec, int nframes, int *f0, int *f1)
@@ -193,6 +196,8 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
             ra->preview = 0;
         } else if (!strcmp(a, "--no-view")) {
             ra->view = 0;
+        } else if (!strcmp(a, "--allow-empty")) {
+            ra->allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_usage(argv[0], "unknown option '%s'", a);
         } else if (!ra->scene) {
@@ -220,7 +225,7 @@ int sp_cmd_render(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, NULL, "npy,png,raw", 1, 1, 7};
+    render_args ra = {NULL, NULL, NULL, "npy,png,raw", 1, 1, 7, 0};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -239,6 +244,11 @@ int sp_cmd_render(int argc, char **argv)
         int nframes = sc.frames; /* sp_scene_free clears it */
         sp_scene_free(&sc);
         return sp_cli_usage(argv[0], "--frames expects all, N or A-B within 0..%d", nframes - 1);
+    }
+    /* before anything is written: refuse frames that image nothing */
+    if (sp_cli_volume_check(ctx, &sc, &c.display, &o, f0, f1, ra.allow_empty)) {
+        sp_scene_free(&sc);
+        return 1;
     }
     if (sp_cli_mkdirs(ra.outdir)) {
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output directory", ra.outdir);

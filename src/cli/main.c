@@ -17,6 +17,7 @@ static const verb VERBS[] = {
     {"fringe", sp_cmd_fringe, "point file -> hologram fringe (.npy, .png, .raw)"},
     {"occlude", sp_cmd_occlude, "scene -> point file with visible regions (OccFilt)"},
     {"preview", sp_cmd_preview, "scene -> 2-D preview image from the view-zone centre"},
+    {"info", sp_cmd_info, "scene -> per object: size, scanplanes, inside the imaged volume?"},
     {"view", sp_cmd_view, "fringe -> what an eye in the view zone sees"},
     {"demo", sp_cmd_demo, "a built-in point scene computed end to end"},
     {"bench", sp_cmd_bench, "speed figures of the fringe and occlusion stages"},

@@ -28,15 +28,9 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
     sp_status st = SP_OK;
     for (int i = 0; i < n && !st; i++) {
         st = sp_scene_object_mesh(ctx, sc, i, frame, &m[i]);
-        /* README: objects reaching z >= 0 get a warning; their points
-         * there are culled (stage 2) */
-        for (int v = 0; !st && v < m[i].nverts; v++)
-            if (m[i].vert[v].z >= 0) {
-                sp_warn(ctx, "object '%s' reaches z >= 0 (in front of the hologram) in "
-                             "frame %d: its points there are culled",
-                        sc->objects[i].name, frame);
-                break;
-            }
+        /* points at z >= 0 are culled (stage 2); what an object loses
+         * outside the imaged volume is reported by sp_scene_report (the
+         * CLI's volume check), not here */
     }
     if (!st)
         st = sp_occlude_meshes_clouds(ctx, d, sc, m, n, o, out, stats); /* + point clouds */

@@ -130,7 +130,8 @@ TEST(render_one_frame)
 }
 
 /* README: scene objects that reach z >= 0 get a warning (occlude, not only
- * preview); their points there are culled, the file is still written. */
+ * preview) with the share of their points lost (the imaged-volume check,
+ * docs/scene.md); those points are culled, the file is still written. */
 TEST(warns_in_front)
 {
     char scene[2048], cmd[8192], p[2048], log[2048];
@@ -149,7 +150,8 @@ TEST(warns_in_front)
         text[n] = '\0';
         fclose(f);
     }
-    CHECK_MSG(strstr(text, "nosy") && strstr(text, "z >= 0"), "stderr: %s", text);
+    CHECK_MSG(strstr(text, "nosy") && strstr(text, "in front of the hologram") &&
+                  strstr(text, "% of its"), "stderr: %s", text);
 }
 
 int main(void)
