@@ -168,6 +168,36 @@ TEST(horse_and_cat_stand_up)
     }
 }
 
+/* The examples that use these packages load, and every object of theirs
+ * lies wholly inside the imaged volume. */
+TEST(examples_inside_the_volume)
+{
+    if (!have_glmark) {
+        printf("  skip: %s missing (glmark2-data)\n", GLMARK);
+        return;
+    }
+    const char *names[] = {"horse_and_cat.yaml", "bunny_points.yaml", "bunny.yaml"};
+    for (int i = 0; i < 3; i++) {
+        char rel[256], path[1024];
+        snprintf(rel, sizeof rel, "examples/%s", names[i]);
+        sp_test_path(path, sizeof path, "SP_SOURCE_DIR", rel);
+        sp_scene sc;
+        if (sp_scene_load(&ctx, path, &sc) != SP_OK) {
+            CHECK_MSG(0, "%s: %s", names[i], ctx.error);
+            continue;
+        }
+        sp_volume v;
+        sp_volume_make(&sc.display, -HUGE_VAL, 0, -HUGE_VAL, HUGE_VAL, &v);
+        sp_object_report r[4];
+        CHECK(sc.nobjects <= 4 && sp_scene_report(&ctx, &sc, &sc.display, 0, &v, r) == SP_OK);
+        for (int o = 0; o < sc.nobjects && o < 4; o++)
+            CHECK_MSG(r[o].points > 0 && r[o].where[SP_VOL_INSIDE] == r[o].points,
+                      "%s: object %d: %zu of %zu inside", names[i], o, r[o].where[SP_VOL_INSIDE],
+                      r[o].points);
+        sp_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -182,5 +212,6 @@ int main(void)
     RUN(one_model_in_four_formats);
     RUN(stl_shades_smoothly);
     RUN(horse_and_cat_stand_up);
+    RUN(examples_inside_the_volume);
     return sp_test_summary();
 }
