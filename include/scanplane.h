@@ -459,5 +459,6 @@ SP_END_DECLS
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
+#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 
 #endif /* SCANPLANE_H */

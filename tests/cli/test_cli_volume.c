@@ -100,7 +100,7 @@ TEST(partly_outside_warns_with_the_share)
                                    "  - name: riser\n    model: {shape: cube, size: 4}\n"
                                    "    transform: [{translate: [0, 8, -30]}]\n"
                                    "    animate: [{translate: [0, 2, 0]}]\n");
-    CHECK(run("occlude vol_anim.yaml -o vol_anim.hiro --all-frames") == 0);
+    CHECK(run("occlude vol_anim.yaml -o vol_anim.hiro --frames all") == 0);
     CHECK(has("object 'riser' in frame 2:"));
     /* -q silences the warning */
     CHECK(run("occlude vol_part.yaml -o vol_part.hiro -q") == 0);
