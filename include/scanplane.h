@@ -297,6 +297,10 @@ sp_status sp_extents_insert(sp_extent_list *l, double start, double end,
 /* out = [lo, hi] minus l (out is cleared first). */
 sp_status sp_extents_complement(const sp_extent_list *l, double lo, double hi,
                                 sp_extent_list *out);
+/* out = l intersected with r[0..n-1] (sorted, disjoint); out is cleared
+ * first.  Pieces of zero length are dropped. */
+sp_status sp_extents_intersect(const sp_extent_list *l, const sp_extent *r, int n,
+                               sp_extent_list *out);
 /* 1 when one extent of l contains [lo, hi] (within tol). */
 int sp_extents_covers(const sp_extent_list *l, double lo, double hi,
                       double tol);
@@ -418,6 +422,21 @@ int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
 /* Read a point file into *ps (initialised by the call; free with
  * sp_pointset_free).  Errors name file:line:field and the reason. */
 sp_status sp_hiro_read(sp_context *ctx, const char *path, sp_pointset *ps);
+/* Where the points of a point file came from: line[j][i] is the 1-based
+ * line of the file that gave point i of scanplane j (for errors found
+ * later, at the fringe stage). */
+typedef struct sp_hiro_origin {
+    int nlines;
+    long **line;
+    int *count, *cap;
+} sp_hiro_origin;
+/* sp_hiro_read that also fills *origin (allocated by the call; free with
+ * sp_hiro_origin_free, also safe after a failure).  origin may be NULL. */
+sp_status sp_hiro_read_origin(sp_context *ctx, const char *path, sp_pointset *ps,
+                              sp_hiro_origin *origin);
+/* The line of point i of scanplane j; 0 when unknown. */
+long sp_hiro_origin_line(const sp_hiro_origin *o, int j, int i);
+void sp_hiro_origin_free(sp_hiro_origin *o);
 /* Same, from an open stream; `name` is used in messages. */
 sp_status sp_hiro_read_stream(sp_context *ctx, FILE *f, const char *name,
                               sp_pointset *ps);
@@ -458,6 +477,8 @@ SP_END_DECLS
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
+#include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
+#include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
 #include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 

@@ -21,6 +21,7 @@ static const verb VERBS[] = {
     {"info", sp_cmd_info, "scene -> per object: size, scanplanes, inside the imaged volume?"},
     {"view", sp_cmd_view, "fringe -> what an eye in the view zone sees"},
     {"demo", sp_cmd_demo, "a built-in point scene computed end to end"},
+    {"facets", sp_cmd_facets, "microfacet distribution -> its statistics (analytic, Monte Carlo)"},
     {"bench", sp_cmd_bench, "speed figures of the fringe and occlusion stages"},
 };
 #define NVERBS (sizeof VERBS / sizeof VERBS[0])
