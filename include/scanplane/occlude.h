@@ -102,6 +102,8 @@ typedef struct sp_occlude_stats {
     size_t groups;         /* fast path: point groups walked                  */
     size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
                               all threads (the output point set excluded)    */
+    size_t points_cloud;   /* vertices of points objects (representation:
+                              points) placed on a scanplane, before stage 2 */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */

@@ -8,11 +8,14 @@
  *   wireframe   points on the polygon edges (stage 1, sp_slice_points);
  *   dense       shaded points packed along the face cross-sections
  *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
+ *   points      each vertex on its nearest scanplane (point clouds,
+ *               sp_occlude_cloud_points, occlude_cloud.c); no masks;
  *   anisotropic, microfacet: wireframes until their stages exist.
  * Every object's faces occlude (stages 3-4, sp_slice_masks); the emitters
  * then go through stages 2 and 5-7 together, except those of dense objects
  * with `occlusion: plane`, which keep only their polygon-plane limit.
  */
+#include "occlude/occlude_cloud.h"
 #include "scanplane.h"
 
 #include <math.h>
@@ -43,6 +46,8 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
         switch (sc->objects[i].representation) {
         case SP_REPR_DENSE:
             fp->dense[fp->ndense++] = sp_dense_object_of(sc, i, base, &m[i]);
+            break;
+        case SP_REPR_POINTS: /* its vertices, in occlude_frame; no polygons */
             break;
         case SP_REPR_WIREFRAME:
         case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
@@ -145,6 +150,7 @@ static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_dis
         return sp_fail(ctx, st, "occlusion: out of memory");
     if (!(st = check_opts(ctx, o)) && !(st = sort_objects(ctx, sc, m, &fp)) &&
         !(st = edge_points(ctx, d, m, &fp, o, &pts, &local)) &&
+        !(st = sp_occlude_cloud_points(ctx, d, sc, m, fp.n, o, &pts, &local.points_cloud)) &&
         !(st = sp_slice_masks(ctx, d, m, fp.n, o, &ms)) &&
         !(st = dense_points(ctx, sc, d, &fp, &ms, &pts, &plane, &local)) &&
         !(st = sp_occlude_cull(ctx, d, o, &pts, &local)) &&
@@ -192,15 +198,9 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
     sp_status st = SP_OK;
     for (int i = 0; i < n && !st; i++) {
         st = sp_scene_object_mesh(ctx, sc, i, frame, &m[i]);
-        /* README: objects reaching z >= 0 get a warning; their points
-         * there are culled (stage 2) */
-        for (int v = 0; !st && v < m[i].nverts; v++)
-            if (m[i].vert[v].z >= 0) {
-                sp_warn(ctx, "object '%s' reaches z >= 0 (in front of the hologram) in "
-                             "frame %d: its points there are culled",
-                        sc->objects[i].name, frame);
-                break;
-            }
+        /* points at z >= 0 are culled (stage 2); what an object loses
+         * outside the imaged volume is reported by sp_scene_report (the
+         * CLI's volume check), not here */
     }
     if (!st)
         st = occlude_frame(ctx, sc, d, m, o, out, stats);
