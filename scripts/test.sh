@@ -21,3 +21,8 @@ if command -v clang >/dev/null 2>&1; then
   cmake --build build-clang -j "$jobs" --target test_fringe test_fringe_fast test_fringe_frame test_fringe_kernel test_fringe_knots
   (cd build-clang && ctest --output-on-failure -R '^fringe/test_fringe(_fast|_frame|_kernel|_knots)?$')
 fi
+# A short smoke run of every fuzz harness (libFuzzer, clang-14, ASan + UBSan;
+# scripts/fuzz.sh, docs/robustness.md "Fuzzing"), where clang-14 is installed.
+if command -v clang-14 >/dev/null 2>&1; then
+  scripts/fuzz.sh --smoke 5
+fi

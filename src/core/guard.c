@@ -63,6 +63,7 @@ struct sp_guard {
     pid_t pid;       /* 0: none running */
     int fd;          /* our end of the socket */
     long start_kb;   /* worker's resident size when it began */
+    unsigned calls;  /* calls answered by this worker */
 };
 
 typedef struct {
@@ -269,15 +270,18 @@ static void worker_serve_one(int fd, const req_head *h)
     worker_cpu_limit(h->cpu_s);
     reset_peak();
     long before = self_status_kb("VmRSS");
-    worker_memory_limit(h->memory_mb, 1);
+    if (!GUARD_SANITIZED)
+        worker_memory_limit(h->memory_mb, 1);
     sp_guard_buf out = {NULL, 0, 0, 0};
     resp_head r;
     memset(&r, 0, sizeof r);
     r.magic = GUARD_MAGIC_RESP;
     sp_guard_job job = (sp_guard_job)(uintptr_t)h->job;
     r.rc = job(in, h->len, &out, r.msg, sizeof r.msg);
-    worker_memory_limit(0, 0);
-    long peak = self_status_kb("VmHWM");
+    if (!GUARD_SANITIZED)
+        worker_memory_limit(0, 0);
+    /* the peak only matters to tell a failed allocation from a parse error */
+    long peak = r.rc ? self_status_kb("VmHWM") : -1;
     r.peak_kb = peak > before && before >= 0 ? (uint64_t)(peak - before) : 0;
     r.len = r.rc ? 0 : out.len;
     r.msg[sizeof r.msg - 1] = '\0';
@@ -341,6 +345,7 @@ static sp_status start_worker(sp_context *ctx, const sp_guard_spec *spec, struct
     g->pid = pid;
     g->fd = sv[0];
     g->start_kb = rss_kb(pid);
+    g->calls = 0;
     return SP_OK;
 }
 
@@ -373,9 +378,10 @@ static double wall_limit(const sp_guard_spec *spec)
 }
 
 /* Wait for and read the answer, watching the clock and the worker's size. */
-static end_kind await_answer(struct sp_guard *g, const sp_guard_spec *spec, long base_kb,
-                             resp_head *r, sp_guard_buf *out)
+static end_kind await_answer(struct sp_guard *g, const sp_guard_spec *spec, resp_head *r,
+                             sp_guard_buf *out)
 {
+    long base_kb = -1;
     double wall = wall_limit(spec), t0 = now_s();
     long mem_kb = (long)(spec->memory_mb * 1024.0);
     size_t got = 0; /* bytes of header + data read so far */
@@ -409,8 +415,14 @@ static end_kind await_answer(struct sp_guard *g, const sp_guard_spec *spec, long
                 return END_SYSTEM;
             continue;
         }
+        /* the worker's size when the job began, measured at the first tick
+         * (a job that answers within one tick never needs it): growth in
+         * that first tick is not counted, so the bound is the limit plus
+         * what 10 ms of allocation can add */
         long rss = rss_kb(g->pid);
-        if (rss >= 0 && base_kb >= 0 && rss - base_kb > mem_kb)
+        if (base_kb < 0)
+            base_kb = rss;
+        else if (rss >= 0 && rss - base_kb > mem_kb)
             return END_MEMORY;
         if (now_s() - t0 > wall)
             return END_CPU_WALL;
@@ -458,7 +470,7 @@ static sp_status limit_error(sp_context *ctx, const sp_guard_spec *spec, end_kin
 
 /* Send the request; a kept worker found dead is replaced once. */
 static sp_status send_request(sp_context *ctx, const sp_guard_spec *spec, struct sp_guard *g,
-                              sp_guard_job job, const void *in, size_t n, long *base_kb)
+                              sp_guard_job job, const void *in, size_t n)
 {
     for (int attempt = 0;; attempt++) {
         int st;
@@ -471,7 +483,6 @@ static sp_status send_request(sp_context *ctx, const sp_guard_spec *spec, struct
             return s;
         req_head h = {GUARD_MAGIC_REQ, (uint64_t)(uintptr_t)job, spec->cpu_s, spec->memory_mb,
                       (uint64_t)n};
-        *base_kb = rss_kb(g->pid);
         if (!write_full(g->fd, &h, sizeof h) && !write_full(g->fd, in, n))
             return SP_OK;
         /* the worker died reading the request: only the library's fault if
@@ -487,15 +498,14 @@ static sp_status send_request(sp_context *ctx, const sp_guard_spec *spec, struct
 sp_status sp_guard_call(sp_context *ctx, const sp_guard_spec *spec, sp_guard_job job,
                         const void *in, size_t n, sp_guard_buf *out)
 {
-    struct sp_guard tmp = {0, -1, 0}, *g = ctx->guard ? ctx->guard : &tmp;
+    struct sp_guard tmp = {0, -1, 0, 0}, *g = ctx->guard ? ctx->guard : &tmp;
     out->len = 0;
-    long base_kb = -1;
-    sp_status s = send_request(ctx, spec, g, job, in, n, &base_kb);
+    sp_status s = send_request(ctx, spec, g, job, in, n);
     if (s)
         return s;
     resp_head r;
     memset(&r, 0, sizeof r);
-    end_kind e = await_answer(g, spec, base_kb, &r, out);
+    end_kind e = await_answer(g, spec, &r, out);
     if (e != END_ANSWER && e != END_DIED)
         kill(g->pid, SIGKILL);
     int st = 0;
@@ -519,7 +529,7 @@ sp_status sp_guard_call(sp_context *ctx, const sp_guard_spec *spec, sp_guard_job
         s = sp_fail(ctx, SP_ERR_PARSE, "%s", r.msg[0] ? r.msg : "the file could not be read");
     if (g == &tmp) {
         stop_worker(g);
-    } else if (g->pid > 0) {
+    } else if (g->pid > 0 && ++g->calls % 16 == 0) { /* a look now and then */
         long now = rss_kb(g->pid);
         if (now >= 0 && g->start_kb >= 0 &&
             now - g->start_kb > (long)(KEEP_GROWTH_SHARE * spec->memory_mb * 1024.0))

@@ -1,0 +1,3 @@
+samples: 4096
+scanplanes: 8
+falloff: none

@@ -1,0 +1,6 @@
+%YAML 1.2
+%TAG ! tag:x,2000:
+---
+display:
+  samples: 2048
+...

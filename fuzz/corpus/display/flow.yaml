@@ -1,0 +1,1 @@
+display: {preset: mark2, samples: 8192, nyquist: seed}

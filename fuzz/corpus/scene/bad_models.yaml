@@ -1,0 +1,3 @@
+objects:
+  - model: bad.ply
+  - model: huge.off
