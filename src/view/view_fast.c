@@ -106,12 +106,13 @@ typedef struct fast_job {
 } fast_job;
 
 /* Per-thread buffers.  Inputs of the out-of-place FFTs keep their zeros:
- * each pupil group writes only its band slots into its own gin, and xin
- * is cleared only past the pupil length last written. */
+ * a pupil group writes its band slots into gin and clears them after its
+ * FFT (one buffer that stays in cache, not one per group), and xin is
+ * cleared only past the pupil length last written. */
 typedef struct fast_work {
     double *tin;            /* M (zero past N)                             */
     fftw_complex *T;        /* M/2 + 1                                     */
-    fftw_complex *gin;      /* npupil x Qmax: band slots of each group     */
+    fftw_complex *gin;      /* Qmax: zero but for the band being transformed */
     fftw_complex *gout;     /* Qmax                                        */
     fftw_complex *W;        /* npupil x Pmax: the pupil fields of the line */
     fftw_complex *xin;      /* Fmax (zero past xlen)                       */
@@ -298,7 +299,7 @@ static void work_free(fast_work *w)
 
 static int work_alloc(fast_work *w, const fast_job *j)
 {
-    size_t M = (size_t)j->g0->M, ng = (size_t)j->npupil * j->Qmax;
+    size_t M = (size_t)j->g0->M, ng = (size_t)j->Qmax;
     w->tin = fftw_malloc(sizeof(double) * M);
     w->T = fftw_malloc(sizeof(fftw_complex) * (M / 2 + 1));
     w->gin = fftw_malloc(sizeof(fftw_complex) * ng);
@@ -317,8 +318,8 @@ static int work_alloc(fast_work *w, const fast_job *j)
 }
 
 /* The pupil field of group pu for the line whose spectrum is w->T, times
- * the carrier and dp: W_q of the convolution.  gin holds the group's band
- * slots (nb of them, from slot0 on, modulo Q); the rest stays zero. */
+ * the carrier and dp: W_q of the convolution.  The band goes into nb slots
+ * of gin from slot0 on (modulo Q) and is cleared again after the FFT. */
 static void pupil_field(const fast_pupil *pu, fast_work *w, fftw_complex *gin,
                         fftw_complex *W)
 {
@@ -332,6 +333,12 @@ static void pupil_field(const fast_pupil *pu, fast_work *w, fftw_complex *gin,
             slot = 0;
     }
     fftw_execute_dft(pu->c2c, gin, w->gout);
+    slot = pu->slot0;
+    for (int b = 0; b < g->nb; b++) {
+        gin[slot] = 0;
+        if (++slot == g->Q)
+            slot = 0;
+    }
     for (int q = 0; q < g->P; q++)
         W[q] = cmul(w->gout[q], pu->carrier[q]);
 }
@@ -373,7 +380,7 @@ static void line_views(const fast_job *j, fast_work *w, const float *line, int r
         w->tin[i] = line[i];
     fftw_execute_dft_r2c(j->r2c, w->tin, w->T);
     for (int k = 0; k < j->npupil; k++)
-        pupil_field(&j->pu[k], w, w->gin + (size_t)k * j->Qmax, w->W + (size_t)k * j->Pmax);
+        pupil_field(&j->pu[k], w, w->gin, w->W + (size_t)k * j->Pmax);
     for (int i = 0; i < j->n; i++)
         view_row(&j->v[i], w, w->W + (size_t)j->v[i].pupil * j->Pmax, row);
 }
