@@ -36,10 +36,13 @@
  *        |p - x_f| = sqrt((p - x_f)^2 + (Z_e - z_f)^2) exact,
  *    I = |a|^2 (a per-column constant phase is dropped).  The pupil is a
  *    uniform slit; the slowly varying 1/sqrt(r) and obliquity factors across
- *    it are left out (relative intensities).  The kernel K[c][q] is built
- *    once per view; all pupil fields are computed first (parallel over
- *    lines), then the image (parallel over columns, each kernel row reused
- *    by every line while it is in cache).
+ *    it are left out (relative intensities).  The direct path (the
+ *    reference backend) builds the kernel K[c][q] once per view; all pupil
+ *    fields are computed first (parallel over lines), then the image
+ *    (parallel over columns, each kernel row reused by every line while it
+ *    is in cache).  The fast path (view_fast.c, the default) computes the
+ *    same sums as an FFT convolution and shares the line spectra between
+ *    the views of a sweep.
  *
  * Sampling.  The integrand U(p) exp(-i k r) holds frequencies
  * (s_field - s_kernel)/lambda, s = direction sines of the band and of the

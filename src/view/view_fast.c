@@ -30,8 +30,9 @@
  *    l F') c m / F} = e^{i 2 pi k' c / F'}).  A circular convolution of
  *    length F >= L_h equals the linear one on the outputs used (their lags
  *    t - q lie in [0, L_h)), so nothing is approximated: the results equal
- *    the direct sum to rounding (measured: relative 1e-12 of the image
- *    maximum, tests/view/test_view_fast.c).
+ *    the direct sum to rounding (measured: largest difference 6e-11 of the
+ *    image maximum, most of it the float rounding of the images;
+ *    tests/view/test_view_fast.c).
  *
  * Cost per line, Mark I at 600 mm (M = 92160, Q = 32768, P ~ 1070, 793
  * columns, m ~ 17): one r2c of M shared, then per view a pupil FFT of Q
