@@ -6,6 +6,7 @@
  * command).  Argument parsing, file naming and progress only.
  */
 #include "cli/cli.h"
+#include "cli/cli_volume.h"
 #include "cli/render_report.h"
 #include "occlude/occlude_cli.h"
 
@@ -38,6 +39,7 @@ static const char HELP[] =
     "  --no-view          skip the view sweeps\n"
     "  --view-count N     eye positions in each view sweep (default 7)\n"
     "  --no-report        no index.html\n"
+    SP_CLI_ALLOW_EMPTY_HELP
     OCC_CLI_OPTS_HELP
     "%s";
 
@@ -47,6 +49,7 @@ typedef struct render_args {
     int nth, count; /* this frame is the nth of count rendered (1-based) */
     int report;
     sp_render_report *rep; /* the HTML report, or NULL */
+    int allow_empty; /* --allow-empty: write frames that image nothing */
 } render_args;
 
 /* Mean depth of the visible points: where the view sweep focuses. */
@@ -196,6 +199,8 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
             ra->view = 0;
         } else if (!strcmp(a, "--no-report")) {
             ra->report = 0;
+        } else if (!strcmp(a, "--allow-empty")) {
+            ra->allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_usage(argv[0], "unknown option '%s'", a);
         } else if (!ra->scene) {
@@ -235,7 +240,7 @@ int sp_cmd_render(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -254,6 +259,11 @@ int sp_cmd_render(int argc, char **argv)
     if (sp_cli_frames_resolve(argv[0], ra.frames, ra.scene, sc.frames, &f0, &f1, &numbered)) {
         sp_scene_free(&sc);
         return 2;
+    }
+    /* before anything is written: refuse frames that image nothing */
+    if (sp_cli_volume_check(ctx, &sc, &c.display, &o, f0, f1, ra.allow_empty)) {
+        sp_scene_free(&sc);
+        return 1;
     }
     if (sp_cli_mkdirs(ra.outdir)) {
         sp_fail(ctx, SP_ERR_IO, "%s: cannot create the output directory", ra.outdir);
