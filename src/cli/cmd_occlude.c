@@ -4,6 +4,7 @@
  * the work is sp_occlude_scene.
  */
 #include "cli/cli.h"
+#include "cli/cli_volume.h"
 #include "occlude/occlude_cli.h"
 
 #include <math.h>
@@ -26,6 +27,7 @@ static const char HELP[] =
     "                     (FILE: the -o name without its extension)\n"
     OCC_CLI_OPTS_HELP
     "  --strict           write the seed's point-file format only\n"
+    SP_CLI_ALLOW_EMPTY_HELP
     "%s";
 
 int sp_cmd_occlude(int argc, char **argv)
@@ -35,7 +37,7 @@ int sp_cmd_occlude(int argc, char **argv)
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
     const char *scene = NULL, *out = NULL, *frames = "0";
-    int strict = 0;
+    int strict = 0, allow_empty = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int r = sp_cli_common_arg(&c, argc, argv, &i);
@@ -59,6 +61,8 @@ int sp_cmd_occlude(int argc, char **argv)
             out = argv[i];
         } else if (!strcmp(a, "--strict")) {
             strict = 1;
+        } else if (!strcmp(a, "--allow-empty")) {
+            allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_usage(argv[0], "unknown option '%s'", a);
         } else if (!scene) {
@@ -83,6 +87,11 @@ int sp_cmd_occlude(int argc, char **argv)
     if (sp_cli_frames_resolve(argv[0], frames, scene, sc.frames, &f0, &f1, &numbered)) {
         sp_scene_free(&sc);
         return 2;
+    }
+    /* before anything is written: refuse frames that image nothing */
+    if (sp_cli_volume_check(ctx, &sc, &c.display, &o, f0, f1, allow_empty)) {
+        sp_scene_free(&sc);
+        return 1;
     }
     for (int f = f0; f <= f1 && !rc; f++) {
         char path[4096];
@@ -197,6 +206,8 @@ sp_status sp_occ_cli_load_scene(sp_context *ctx, const char *path, sp_scene *sc)
 
 void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
 {
+    if (st->points_cloud)
+        fprintf(f, "%zu points from point clouds, ", st->points_cloud);
     fprintf(f, "%zu points from edges, ", st->points_edges);
     if (st->points_dense)
         fprintf(f, "%zu dense, ", st->points_dense);
