@@ -483,6 +483,28 @@ sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
                           const sp_pointset *ps, float *frame);
 
+/*
+ * The object field of one scanplane before interference, for other
+ * holography tools (docs/fringe.md "Object field"):
+ *     U(x_i) = sum_e a_e(x_i) g(r) exp(+i (k r + phi_e)),
+ * each emitter summed over the same samples as in sp_fringe_line (its
+ * contribution range intersected with its visible regions), but WITHOUT the
+ * reference's factor exp(-i k x_i sin(theta)) that the fringe folds in: the
+ * bipolar fringe is 2 A_R Re(U(x_i) exp(-i k x_i sin(theta))).  re[i] and
+ * im[i] for i < d->samples.  Thread-safe on separate outputs.
+ */
+sp_status sp_fringe_field_line(sp_context *ctx, const sp_display *d,
+                               const sp_line *line, sp_backend backend, double *re,
+                               double *im);
+
+/*
+ * All scanplanes: field[2 (j samples + i)] = Re U, field[2 (j samples + i) + 1]
+ * = Im U (the complex64 layout; row 0 = top scanplane), in parallel over
+ * lines with ctx->threads threads and ctx->backend.  ps as sp_fringe_frame.
+ */
+sp_status sp_fringe_field_frame(sp_context *ctx, const sp_display *d,
+                                const sp_pointset *ps, float *field);
+
 SP_END_DECLS
 
 /* Stage interfaces, one header each (input -> output in its first comment). */

@@ -36,6 +36,19 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d,
                           const char *const *paths, int n);
 
 /*
+ * Write an object field frame from sp_fringe_field_frame (d->scanplanes x
+ * d->samples complex values, field[2 (j samples + i)] = Re, + 1 = Im) to
+ * `path`, which must end in .npy: a complex64 array (scanplanes, samples),
+ * row 0 = top scanplane, plus the sidecar <stem>.json
+ *   {"format": "scanplane-field", "version": 1, "quantity": ..., "dtype":
+ *    "complex64", "shape": [rows, cols], ..., "display": {...}}
+ * stating exactly what it holds (docs/io.md "Object field files").  `backend`
+ * is recorded.  All-or-nothing, atomically.
+ */
+sp_status sp_field_write(sp_context *ctx, const sp_display *d, const float *field,
+                         sp_backend backend, const char *path);
+
+/*
  * Read a fringe file written by sp_encode_write: .npy (float32 as stored),
  * .png or .raw (bytes mapped back to intensity through the recorded
  * mapping).  The display comes from the sidecar (or the PNG's text chunks).
@@ -71,6 +84,10 @@ sp_status sp_hiro_check_display(sp_context *ctx, const char *name,
 
 /* A float32 C-order 2-D .npy array (rows x cols), atomically. */
 sp_status sp_npy_write_f32(sp_context *ctx, const char *path,
+                           const float *data, int rows, int cols);
+/* A complex64 C-order 2-D .npy array (dtype '<c8'): data[2 (r cols + c)]
+ * = real part, data[2 (r cols + c) + 1] = imaginary part, atomically. */
+sp_status sp_npy_write_c64(sp_context *ctx, const char *path,
                            const float *data, int rows, int cols);
 /* Read a 2-D float32 (or float64, converted) .npy; *data malloc'd. */
 sp_status sp_npy_read_f32(sp_context *ctx, const char *path, float **data,

@@ -1,17 +1,20 @@
 /*
- * cmd_fringe.c -- `scanplane fringe POINTS.hiro -o OUT.{npy,png,raw}...`:
- * a point file -> the hologram fringe of the display, written in every
- * format asked for, plus the sidecar <stem>.json.
+ * cmd_fringe.c -- `scanplane fringe POINTS.hiro -o OUT.{npy,png,raw}...
+ * [--field FIELD.npy]`: a point file -> the hologram fringe of the display,
+ * written in every format asked for, plus the sidecar <stem>.json; and/or
+ * the object field before interference (complex64 .npy + its sidecar).
  */
 #include "cli/cli.h"
 
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #define MAX_OUTPUTS 16
 
 static const char HELP[] =
     "usage: scanplane fringe POINTS.hiro -o OUT.{npy,png,raw} [-o ...] [options]\n"
+    "       scanplane fringe POINTS.hiro --field FIELD.npy [-o ...] [options]\n"
     "\n"
     "Computes the hologram fringe pattern of the points in a Hiroshified point file\n"
     "(seed Appendix A format, see docs) on the display, and writes it. The format of\n"
@@ -20,9 +23,14 @@ static const char HELP[] =
     "  .png   greyscale image, intensity mapped to [0, 1] (global per frame)\n"
     "  .raw   the display's 8-bit stream: line-major, one byte per sample\n"
     "Next to each output, <stem>.json records the display and the byte mapping.\n"
+    "With --field, also (or instead) the object field itself, before interference:\n"
+    "  U(x) = sum over the points of a g(r) exp(i (k r + phi)), complex64 .npy\n"
+    "  (scanplanes x samples), WITHOUT the reference wave's exp(-i k x sin(theta));\n"
+    "  FIELD.json says exactly what it holds (docs/io.md \"Object field files\").\n"
     "\n"
     "options:\n"
-    "  -o, --output FILE  output file (repeatable, at least one)\n"
+    "  -o, --output FILE  output file (repeatable; at least one, or --field)\n"
+    "  --field FIELD.npy  write the complex object field too (its own stem)\n"
     "  --clip P           map the [P, 100-P] percentiles to [0, 255] instead of\n"
     "                     [min, max] (png and raw; 0 <= P < 50, default 0)\n"
     "  --png-bits B       8 (default) or 16\n"
@@ -33,6 +41,7 @@ typedef struct {
     const char *points;
     const char *outputs[MAX_OUTPUTS];
     int noutputs;
+    const char *field; /* --field FIELD.npy, or NULL */
     sp_encode_opts enc;
 } fringe_args;
 
@@ -44,6 +53,31 @@ static int parse_number(const char *verb, const char *opt, const char *v, double
     if (end == v || *end || !(x >= lo && x < hi))
         return sp_cli_usage(verb, "%s expects a number in [%g, %g), got '%s'", opt, lo, hi, v);
     *out = x;
+    return 0;
+}
+
+/* The stem of a path: without its extension (the sidecar is <stem>.json). */
+static size_t stem_len(const char *path)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    return dot && dot != base ? (size_t)(dot - path) : strlen(path);
+}
+
+/* --field must be .npy and have a stem (so a sidecar) of its own. */
+static int check_field_path(const char *verb, const fringe_args *a)
+{
+    size_t n = strlen(a->field), st = stem_len(a->field);
+    if (n < 5 || strcasecmp(a->field + n - 4, ".npy") || st != n - 4)
+        return sp_cli_usage(verb, "--field '%s': the object field is written as .npy "
+                            "(complex64) only, e.g. --field field.npy", a->field);
+    for (int i = 0; i < a->noutputs; i++)
+        if (stem_len(a->outputs[i]) == st && !strncmp(a->outputs[i], a->field, st))
+            return sp_cli_usage(verb, "--field '%s' and -o '%s' share the stem '%.*s' (so "
+                                "the sidecar %.*s.json): give the field its own name, e.g. "
+                                "--field %.*s_field.npy", a->field, a->outputs[i], (int)st,
+                                a->field, (int)st, a->field, (int)st, a->field);
     return 0;
 }
 
@@ -63,13 +97,18 @@ static int parse_args(fringe_args *a, int argc, char **argv)
             return 0;
         }
         int has_value = !strcmp(s, "-o") || !strcmp(s, "--output") || !strcmp(s, "--clip") ||
-                        !strcmp(s, "--png-bits");
+                        !strcmp(s, "--png-bits") || !strcmp(s, "--field");
         if (has_value && i + 1 >= argc)
             return sp_cli_usage(verb, "option %s needs a value", s);
         if (!strcmp(s, "-o") || !strcmp(s, "--output")) {
             if (a->noutputs >= MAX_OUTPUTS)
                 return sp_cli_usage(verb, "at most %d outputs", MAX_OUTPUTS);
             a->outputs[a->noutputs++] = argv[++i];
+        } else if (!strcmp(s, "--field")) {
+            if (a->field)
+                return sp_cli_usage(verb, "--field is given once (got '%s' and '%s')",
+                                    a->field, argv[i + 1]);
+            a->field = argv[++i];
         } else if (!strcmp(s, "--clip")) {
             if (parse_number(verb, s, argv[++i], 0, 50, &a->enc.clip_percentile))
                 return 2;
@@ -88,24 +127,40 @@ static int parse_args(fringe_args *a, int argc, char **argv)
     }
     if (!a->points)
         return sp_cli_usage(verb, "missing the point file");
-    if (a->noutputs == 0)
-        return sp_cli_usage(verb, "missing an output (-o OUT.npy, .png or .raw)");
+    if (a->noutputs == 0 && !a->field)
+        return sp_cli_usage(verb, "missing an output (-o OUT.npy, .png or .raw, or --field "
+                            "FIELD.npy)");
+    if (a->field && check_field_path(verb, a))
+        return 2;
     return -1;
 }
 
-/* Compute the frame of ps on d and write every output.  Lines of ps past
- * the display must be empty (checked). */
-static int compute_and_write(sp_context *ctx, const sp_display *d, const char *name,
-                             const sp_pointset *ps, const sp_hiro_origin *origin,
-                             const sp_encode_opts *enc, const char *const *outputs, int n)
+/* The object field of ps (lines that fit d) to path, complex64 + sidecar. */
+static int write_field(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                       const char *path)
 {
-    if (sp_cli_check_points(ctx, name, ps, origin, d))
+    size_t count = 2 * (size_t)d->scanplanes * (size_t)d->samples;
+    float *field = malloc(count * sizeof *field);
+    if (!field) {
+        sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d complex field",
+                d->scanplanes, d->samples);
         return sp_cli_error(ctx);
-    if (sp_pointset_count(ps) == 0)
-        sp_warn(ctx, "%s: no points: the fringe is blank", name);
-    sp_pointset view = *ps; /* shallow: the lines that fit the display */
-    if (view.nlines > d->scanplanes)
-        view.nlines = d->scanplanes;
+    }
+    sp_status s = sp_fringe_field_frame(ctx, d, ps, field);
+    if (!s)
+        s = sp_field_write(ctx, d, field, ctx->backend, path);
+    free(field);
+    if (s)
+        return sp_cli_error(ctx);
+    if (!ctx->quiet)
+        fprintf(stderr, "wrote %s (complex object field)\n", path);
+    return 0;
+}
+
+/* The fringe of ps (lines that fit d) to every output. */
+static int write_fringe(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                        const sp_encode_opts *enc, const char *const *outputs, int n)
+{
     size_t count = (size_t)d->scanplanes * (size_t)d->samples;
     float *frame = malloc(count * sizeof *frame);
     if (!frame) {
@@ -113,7 +168,7 @@ static int compute_and_write(sp_context *ctx, const sp_display *d, const char *n
                 d->samples);
         return sp_cli_error(ctx);
     }
-    sp_status s = sp_fringe_frame(ctx, d, &view, frame);
+    sp_status s = sp_fringe_frame(ctx, d, ps, frame);
     if (!s)
         s = sp_encode_write(ctx, d, frame, enc, outputs, n);
     free(frame);
@@ -123,6 +178,25 @@ static int compute_and_write(sp_context *ctx, const sp_display *d, const char *n
         for (int i = 0; i < n; i++)
             fprintf(stderr, "wrote %s\n", outputs[i]);
     return 0;
+}
+
+/* Compute the frame of ps on d and write every output (and the field when
+ * asked).  Lines of ps past the display must be empty (checked). */
+static int compute_and_write(sp_context *ctx, const sp_display *d, const char *name,
+                             const sp_pointset *ps, const sp_hiro_origin *origin,
+                             const sp_encode_opts *enc, const char *const *outputs, int n,
+                             const char *field)
+{
+    if (sp_cli_check_points(ctx, name, ps, origin, d))
+        return sp_cli_error(ctx);
+    if (sp_pointset_count(ps) == 0)
+        sp_warn(ctx, "%s: no points: the fringe is blank", name);
+    sp_pointset view = *ps; /* shallow: the lines that fit the display */
+    if (view.nlines > d->scanplanes)
+        view.nlines = d->scanplanes;
+    if (n > 0 && write_fringe(ctx, d, &view, enc, outputs, n))
+        return 1;
+    return field ? write_field(ctx, d, &view, field) : 0;
 }
 
 int sp_cmd_fringe(int argc, char **argv)
@@ -142,7 +216,7 @@ int sp_cmd_fringe(int argc, char **argv)
     if (sp_hiro_read_origin(ctx, a.points, &ps, &origin))
         return sp_cli_error(ctx);
     r = compute_and_write(ctx, &a.common.display, a.points, &ps, &origin, &a.enc, a.outputs,
-                          a.noutputs);
+                          a.noutputs, a.field);
     sp_hiro_origin_free(&origin);
     sp_pointset_free(&ps);
     return r;

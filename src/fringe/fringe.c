@@ -370,7 +370,7 @@ size_t sp_fringe_line_updates(const sp_display *d, const sp_line *line)
 
 /* Accumulate U for `line` with the chosen backend into w's accumulators
  * (zeroed first). */
-static void accumulate_line(const fr_setup *s, const sp_line *line,
+void fr_accumulate_line(const fr_setup *s, const sp_line *line,
                             sp_backend backend, fr_work *w)
 {
     size_t n = (size_t)s->samples;
@@ -445,7 +445,7 @@ static sp_status line_impl(sp_context *ctx, const sp_display *d,
     if (fr_work_init(&w, d->samples, backend, s.full, any_custom(line, 1), out))
         return sp_fail(ctx, SP_ERR_NOMEM, "fringe: no memory for a %d-sample line",
                        d->samples);
-    accumulate_line(&s, line, backend, &w);
+    fr_accumulate_line(&s, line, backend, &w);
     for (size_t i = 0; i < (size_t)d->samples; i++) {
         double re, im;
         u_at(&s, &w, backend, i, &re, &im);
@@ -511,7 +511,7 @@ static void frame_row(const fr_setup *s, const sp_pointset *ps, int j,
 {
     static const sp_line empty = {0, 0, NULL, NULL};
     const sp_line *line = j < ps->nlines ? &ps->lines[j] : &empty;
-    accumulate_line(s, line, backend, w);
+    fr_accumulate_line(s, line, backend, w);
     for (size_t i = 0; i < (size_t)s->samples; i++) {
         double re, im;
         u_at(s, w, backend, i, &re, &im);

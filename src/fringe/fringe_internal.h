@@ -102,6 +102,11 @@ void fr_accumulate_facets_reference(const fr_setup *s, const sp_line *line,
 void fr_accumulate_facets_fast(const fr_setup *s, const sp_line *line,
                                fr_work *w);
 
+/* Zero w's accumulators and add every emitter of `line` (points and facets)
+ * with the chosen backend (fringe.c). */
+void fr_accumulate_line(const fr_setup *s, const sp_line *line, sp_backend backend,
+                        fr_work *w);
+
 /* The fast backend's builds (fringe_fast.c). */
 enum { FR_ISA_BASE = 0, FR_ISA_V3 = 1, FR_ISA_V4 = 2 };
 int fr_fast_isa_available(int isa);    /* 1 when this CPU runs it       */

@@ -6,7 +6,9 @@
  * 2.0/3.0), then an ASCII Python dict literal
  *     {'descr': '<f4', 'fortran_order': False, 'shape': (rows, cols), }
  * padded with spaces and ended by '\n' so that the data starts at a
- * multiple of 64 bytes, then rows*cols little-endian values in C order.
+ * multiple of 64 bytes, then rows*cols little-endian values in C order
+ * ('<c8', complex64, written for object fields: each value is two float32,
+ * real then imaginary part).
  * Reading is strict: dtype '<f4' or '<f8', fortran_order False, a 2-D
  * shape, and a file size that matches the header exactly.
  */
@@ -54,15 +56,17 @@ static sp_status write_npy_rows(FILE *f, const float *data, int rows, int cols)
     return SP_OK;
 }
 
-sp_status sp_npy_write_f32(sp_context *ctx, const char *path, const float *data,
-                           int rows, int cols)
+/* A rows x cols array of `descr` ('<f4': one float per element, '<c8':
+ * two, real then imaginary) from `per` floats per element. */
+static sp_status write_npy(sp_context *ctx, const char *path, const char *descr, int per,
+                           const float *data, int rows, int cols)
 {
     if (rows < 1 || cols < 1 || !data)
         return sp_fail(ctx, SP_ERR_INVALID, "%s: npy needs rows, cols >= 1 (got %d x %d)",
                        path, rows, cols);
     char dict[160];
     int n = snprintf(dict, sizeof dict,
-                     "{'descr': '<f4', 'fortran_order': False, 'shape': (%d, %d), }",
+                     "{'descr': '%s', 'fortran_order': False, 'shape': (%d, %d), }", descr,
                      rows, cols);
     /* 10 bytes of preamble + dict + padding + '\n' = a multiple of 64. */
     int total = 10 + n + 1;
@@ -78,12 +82,24 @@ sp_status sp_npy_write_f32(sp_context *ctx, const char *path, const float *data,
     for (int i = 0; ok && i < pad; i++)
         ok = fputc(' ', a.f) != EOF;
     ok = ok && fputc('\n', a.f) != EOF;
-    ok = ok && write_npy_rows(a.f, data, rows, cols) == SP_OK;
+    ok = ok && write_npy_rows(a.f, data, rows, per * cols) == SP_OK;
     if (!ok) {
         sp_atomic_close(ctx, &a, 0);
         return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", path, strerror(errno));
     }
     return sp_atomic_close(ctx, &a, 1);
+}
+
+sp_status sp_npy_write_f32(sp_context *ctx, const char *path, const float *data,
+                           int rows, int cols)
+{
+    return write_npy(ctx, path, "<f4", 1, data, rows, cols);
+}
+
+sp_status sp_npy_write_c64(sp_context *ctx, const char *path, const float *data,
+                           int rows, int cols)
+{
+    return write_npy(ctx, path, "<c8", 2, data, rows, cols);
 }
 
 /* ---- header parsing: a tiny reader for the dict literal ---------------- */
