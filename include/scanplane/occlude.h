@@ -92,8 +92,9 @@ typedef struct sp_occlude_stats {
     size_t points_culled;  /* removed in stage 2                            */
     size_t points_dropped; /* removed in stage 6 (fully occluded)           */
     size_t points_out;     /* written in stage 7                            */
-    size_t points_dense;   /* dense-surface points populated (docs/dense.md),
-                              before stage 2                                 */
+    size_t points_dense;   /* points emitted by dense objects (docs/dense.md:
+                              after view-zone culling and the plane limit,
+                              before stage 2)                                */
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */
@@ -101,6 +102,8 @@ typedef struct sp_occlude_stats {
     size_t groups;         /* fast path: point groups walked                  */
     size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
                               all threads (the output point set excluded)    */
+    size_t points_cloud;   /* vertices of points objects (representation:
+                              points) placed on a scanplane, before stage 2 */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */
