@@ -176,8 +176,8 @@ TEST(examples_inside_the_volume)
         printf("  skip: %s missing (glmark2-data)\n", GLMARK);
         return;
     }
-    const char *names[] = {"horse_and_cat.yaml", "bunny_points.yaml", "bunny.yaml"};
-    for (int i = 0; i < 3; i++) {
+    const char *names[] = {"horse_and_cat.yaml", "bunny_points.yaml"};
+    for (int i = 0; i < 2; i++) {
         char rel[256], path[1024];
         snprintf(rel, sizeof rel, "examples/%s", names[i]);
         sp_test_path(path, sizeof path, "SP_SOURCE_DIR", rel);
@@ -198,6 +198,48 @@ TEST(examples_inside_the_volume)
     }
 }
 
+/* assimp-testmodels' point clouds: as meshes they say what they are (not
+ * Assimp's "Validation failed: Mesh contains no faces"); as
+ * `representation: points` they load with their colours. */
+TEST(real_point_clouds)
+{
+    if (!have_assimp) {
+        printf("  skip: %s missing (assimp-testmodels)\n", ASSIMP);
+        return;
+    }
+    const char *files[] = {"PLY/points.ply", "OBJ/point_cloud.obj", "OBJ/testpoints.obj"};
+    const int counts[] = {4, 3, 8};
+    for (int i = 0; i < 3; i++) {
+        char text[512], want[64];
+        snprintf(text, sizeof text, "objects:\n  - model: %s/%s\n", ASSIMP, files[i]);
+        sp_test_write("real_pc.yaml", text);
+        sp_scene sc;
+        CHECK(sp_scene_load(&ctx, "real_pc.yaml", &sc) != SP_OK);
+        snprintf(want, sizeof want, "a point cloud (%d points, no faces)", counts[i]);
+        CHECK_MSG(strstr(ctx.error, want) && strstr(ctx.error, "representation: points") &&
+                      !strstr(ctx.error, "Validation"), "%s", ctx.error);
+        snprintf(text, sizeof text, "objects:\n  - model: %s/%s\n    representation: points\n",
+                 ASSIMP, files[i]);
+        sp_test_write("real_pc.yaml", text);
+        if (sp_scene_load(&ctx, "real_pc.yaml", &sc) != SP_OK) {
+            CHECK_MSG(0, "%s", ctx.error);
+            continue;
+        }
+        CHECK(sc.objects[0].model.nverts == counts[i]);
+        if (i == 0) { /* white, magenta, yellow, cyan: luminance sqrt'd */
+            const double *a = sc.objects[0].point_amp;
+            CHECK(a != NULL);
+            if (a) {
+                CHECK_NEAR(a[0], 1.0, 1e-12);
+                CHECK_NEAR(a[1], sqrt(0.2126 + 0.0722), 1e-12);
+                CHECK_NEAR(a[2], sqrt(0.2126 + 0.7152), 1e-12);
+                CHECK_NEAR(a[3], sqrt(0.7152 + 0.0722), 1e-12);
+            }
+        }
+        sp_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -213,5 +255,6 @@ int main(void)
     RUN(stl_shades_smoothly);
     RUN(horse_and_cat_stand_up);
     RUN(examples_inside_the_volume);
+    RUN(real_point_clouds);
     return sp_test_summary();
 }

@@ -1,0 +1,3 @@
+objects:
+  - model: /usr/share/assimp/models/OBJ/testpoints.obj
+    representation: points
