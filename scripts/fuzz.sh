@@ -3,7 +3,8 @@
 # docs/robustness.md "Fuzzing".
 #
 #   scripts/fuzz.sh TARGET [SECONDS [libFuzzer flags...]]   one campaign
-#   scripts/fuzz.sh --smoke [SECONDS]                        every target briefly (CI)
+#   scripts/fuzz.sh --smoke [SECONDS]                        every target briefly (CI;
+#                                     3 s each; skipped with a message without clang-14)
 #
 # TARGET: points display scene mesh npy.  The harness runs niced, one process,
 # seeded by fuzz/corpus/TARGET with fuzz/dict/TARGET.dict; what it learns goes
@@ -22,25 +23,53 @@ build() {
   cmake --build "$B" -j "$(nproc 2>/dev/null || echo 2)" --target "$@" >/dev/null
 }
 
-# run TARGET SECONDS [flags...]
+# run TARGET SECONDS [flags...]; new inputs go to $CORPUS (default
+# $W/TARGET/corpus)
 run() {
   local t=$1 secs=$2
   shift 2
-  mkdir -p "$W/$t/corpus" "$W/$t/artifacts"
+  local corpus=${CORPUS:-$W/$t/corpus}
+  mkdir -p "$corpus" "$W/$t/artifacts"
   # -malloc_limit_mb: libFuzzer's own malloc limit would also fire inside the
   # guarded worker (a fork of the harness), which has limits of its own
   nice -n 10 "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 -rss_limit_mb=4096 \
     -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" -artifact_prefix="$W/$t/artifacts/" \
-    -print_final_stats=1 "$@" "$W/$t/corpus" "fuzz/corpus/$t"
+    -print_final_stats=1 "$@" "$corpus" "fuzz/corpus/$t"
+}
+
+# Can clang-14 link a libFuzzer program here (clang-14 and libclang-rt-14-dev)?
+can_fuzz() {
+  command -v "${CC:-clang-14}" >/dev/null 2>&1 || return 1
+  local probe
+  probe=$(mktemp -d)
+  printf 'int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n)\n{ (void)d; (void)n; return 0; }\n' >"$probe/p.c"
+  "${CC:-clang-14}" -fsanitize=fuzzer,address,undefined "$probe/p.c" -o "$probe/p" >/dev/null 2>&1
+  local rc=$?
+  rm -rf "$probe"
+  return $rc
 }
 
 if [ "${1:-}" = "--smoke" ]; then
-  secs=${2:-5}
+  secs=${2:-3}
+  if ! can_fuzz; then
+    echo "fuzz smoke skipped: ${CC:-clang-14} cannot build libFuzzer programs here (scripts/install-deps.sh installs clang-14 and libclang-rt-14-dev)" >&2
+    exit 0
+  fi
   build $(for t in $TARGETS; do printf 'fuzz_%s ' "$t"; done)
+  mkdir -p "$W"
   for t in $TARGETS; do
-    echo "fuzz smoke: $t (${secs} s)" >&2
-    run "$t" "$secs" 2>&1 | grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' >&2
+    log="$W/smoke-$t.log"
+    # from the seeds alone, into a corpus thrown away: the same work each time
+    rm -rf "$W/smoke-corpus"
+    if CORPUS="$W/smoke-corpus" run "$t" "$secs" >"$log" 2>&1; then
+      echo "fuzz smoke: $t: $(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}') executions in $secs s, no finding" >&2
+    else
+      echo "fuzz smoke: $t: FINDING (log $log, the input under $W/$t/artifacts/):" >&2
+      tail -n 60 "$log" >&2
+      exit 1
+    fi
   done
+  rm -rf "$W/smoke-corpus"
   exit 0
 fi
 t=${1:?usage: scripts/fuzz.sh TARGET [SECONDS [flags...]] | --smoke [SECONDS]}

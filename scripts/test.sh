@@ -23,6 +23,6 @@ if command -v clang >/dev/null 2>&1; then
 fi
 # A short smoke run of every fuzz harness (libFuzzer, clang-14, ASan + UBSan;
 # scripts/fuzz.sh, docs/robustness.md "Fuzzing"), where clang-14 is installed.
-if command -v clang-14 >/dev/null 2>&1; then
-  scripts/fuzz.sh --smoke 5
-fi
+# About 15 s of fuzzing after the build; fuzz.sh skips it with a message where
+# clang-14 cannot build libFuzzer programs.
+scripts/fuzz.sh --smoke 3
