@@ -77,6 +77,13 @@ int sp_cli_usage(const char *verb, const char *fmt, ...)
 #endif
     ;
 
+/* An unknown option: a usage error (returns 2) that suggests the nearest
+ * long option named in the verb's help text or the common help (either may
+ * be NULL), e.g. "unknown option '--backface-culling' (did you mean
+ * '--backface-cull'?)". */
+int sp_cli_unknown_option(const char *verb, const char *arg, const char *help,
+                          const char *common_help);
+
 /* 1 when s is -h or --help. */
 int sp_cli_is_help(const char *s);
 

@@ -79,7 +79,7 @@ static int parse_args(facets_args *a, int argc, char **argv)
                                                       &a->seed))
                 return 2;
         } else if (s[0] == '-' && s[1]) {
-            return sp_cli_usage("facets", "unknown option '%s'", s);
+            return sp_cli_unknown_option("facets", s, HELP, NULL);
         } else if (a->file) {
             return sp_cli_usage("facets", "one facets file, not '%s' too", s);
         } else {

@@ -118,7 +118,7 @@ static int parse_args(fringe_args *a, int argc, char **argv)
                 return sp_cli_usage(verb, "--png-bits expects 8 or 16, got '%s'", v);
             a->enc.png_bits = atoi(v);
         } else if (s[0] == '-' && s[1]) {
-            return sp_cli_usage(verb, "unknown option '%s'", s);
+            return sp_cli_unknown_option(verb, s, HELP, SP_CLI_COMMON_HELP);
         } else if (a->points) {
             return sp_cli_usage(verb, "one point file only (got '%s' and '%s')", a->points, s);
         } else {

@@ -74,7 +74,7 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, info_args *a)
         } else if (!strcmp(o, "--json")) {
             a->json = 1;
         } else if (o[0] == '-' && o[1]) {
-            return sp_cli_usage(argv[0], "unknown option '%s'", o);
+            return sp_cli_unknown_option(argv[0], o, HELP, SP_CLI_COMMON_HELP);
         } else if (!a->scene) {
             a->scene = o;
         } else {

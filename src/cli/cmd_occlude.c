@@ -64,7 +64,7 @@ int sp_cmd_occlude(int argc, char **argv)
         } else if (!strcmp(a, "--allow-empty")) {
             allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
-            return sp_cli_usage(argv[0], "unknown option '%s'", a);
+            return sp_cli_unknown_option(argv[0], a, HELP, SP_CLI_COMMON_HELP);
         } else if (!scene) {
             scene = a;
         } else {
@@ -143,8 +143,7 @@ static int parse_mm(const char *s, double *out)
 int sp_occ_cli_opts_arg(sp_occlude_opts *o, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];
-    if (!strcmp(a, "--backface-cull") || !strcmp(a, "--backface-culling") ||
-        !strcmp(a, "--cull-backfaces")) {
+    if (!strcmp(a, "--backface-cull")) {
         o->backface_cull = 1;
         return 1;
     }

@@ -202,7 +202,7 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
         } else if (!strcmp(a, "--allow-empty")) {
             ra->allow_empty = 1;
         } else if (a[0] == '-' && a[1]) {
-            return sp_cli_usage(argv[0], "unknown option '%s'", a);
+            return sp_cli_unknown_option(argv[0], a, HELP, SP_CLI_COMMON_HELP);
         } else if (!ra->scene) {
             ra->scene = a;
         } else {

@@ -185,7 +185,7 @@ static int parse_args(sp_cli_common *c, view_args *v, int argc, char **argv)
         if (r > 0)
             continue;
         if (argv[i][0] == '-' && argv[i][1])
-            return sp_cli_usage("view", "unknown option '%s'", argv[i]);
+            return sp_cli_unknown_option("view", argv[i], HELP, SP_CLI_COMMON_HELP);
         if (v->fringe)
             return sp_cli_usage("view", "one fringe file only ('%s' and '%s')", v->fringe,
                                 argv[i]);

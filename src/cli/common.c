@@ -2,8 +2,10 @@
  * common.c -- options shared by the computing verbs, progress on stderr.
  */
 #include "cli/cli.h"
+#include "core/suggest.h"
 
 #include <errno.h>
+#include <ctype.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,6 +89,45 @@ int sp_cli_usage(const char *verb, const char *fmt, ...)
     fprintf(stderr, "\n(see 'scanplane %s --help')\n", verb);
     va_end(ap);
     return 2;
+}
+
+/* The long options named in a help text: every "--word" token, once. */
+static int help_options(const char *help, char names[][40], int n, int cap)
+{
+    for (const char *p = help ? strstr(help, "--") : NULL; p && n < cap;
+         p = strstr(p + 2, "--")) {
+        if (p > help && (isalnum((unsigned char)p[-1]) || p[-1] == '-'))
+            continue;
+        int len = 2;
+        while (len < 39 && (isalnum((unsigned char)p[len]) || p[len] == '-'))
+            len++;
+        if (len == 2)
+            continue;
+        char word[40];
+        memcpy(word, p, (size_t)len);
+        word[len] = '\0';
+        int seen = 0;
+        for (int k = 0; k < n && !seen; k++)
+            seen = !strcmp(names[k], word);
+        if (!seen)
+            memcpy(names[n++], word, (size_t)len + 1);
+    }
+    return n;
+}
+
+int sp_cli_unknown_option(const char *verb, const char *arg, const char *help,
+                          const char *common_help)
+{
+    static char names[256][40];
+    const char *known[257];
+    int n = help_options(help, names, 0, 256);
+    n = help_options(common_help, names, n, 256);
+    for (int k = 0; k < n; k++)
+        known[k] = names[k];
+    known[n] = NULL;
+    char hint[128];
+    return sp_cli_usage(verb, "unknown option '%s'%s", arg,
+                        sp_did_you_mean(arg, known, NULL, hint, sizeof hint));
 }
 
 int sp_cli_error(const sp_context *ctx)

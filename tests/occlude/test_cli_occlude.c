@@ -83,18 +83,25 @@ TEST(errors)
     CHECK(run("%s occlude %s", cmd) == 2); /* a usage error, as in render and preview */
     CHECK(!exists(p));
     CHECK(run("%s occlude %s", "--bogus 2>/dev/null") == 2);
-    /* the other spellings of --backface-cull are options, not errors */
-    const char *bf[] = {"--backface-cull", "--backface-culling", "--cull-backfaces", ""};
-    for (int k = 0; k < 4; k++) {
+    /* one spelling: near misses are usage errors that name the right one */
+    const char *bf[] = {"--backface-cull", ""};
+    for (int k = 0; k < 2; k++) {
         snprintf(cmd, sizeof cmd, "-o %s/bf%d.hiro --set scanplanes=16 %s -q", dir, k, bf[k]);
         CHECK(run("%s occlude %s", cmd) == 0);
     }
     char cmp[8192];
-    snprintf(cmp, sizeof cmp, "cmp -s %s/bf0.hiro %s/bf1.hiro && cmp -s %s/bf0.hiro %s/bf2.hiro",
-             dir, dir, dir, dir);
-    CHECK(system(cmp) == 0);
-    snprintf(cmp, sizeof cmp, "cmp -s %s/bf0.hiro %s/bf3.hiro", dir, dir);
+    snprintf(cmp, sizeof cmp, "cmp -s %s/bf0.hiro %s/bf1.hiro", dir, dir);
     CHECK(system(cmp) != 0); /* culling changes the tumbling cubes' points */
+    const char *near[] = {"--backface-culling", "--cull-backfaces"};
+    for (int k = 0; k < 2; k++) {
+        char out[2048];
+        snprintf(cmd, sizeof cmd, "occlude -o %s/bfx.hiro %s", dir, near[k]);
+        snprintf(out, sizeof out, "%s/bfx.txt", dir);
+        CHECK(SP_TEST_RUN(cmd, out) == 2);
+        char *msg = sp_test_slurp(out);
+        CHECK(msg && strstr(msg, "did you mean '--backface-cull'"));
+        free(msg);
+    }
     snprintf(cmd, sizeof cmd, "-o %s --amplitude inf 2>/dev/null", p);
     CHECK(run("%s occlude %s", cmd) == 2); /* refused up front, not at writing */
     CHECK(!exists(p));
