@@ -12,8 +12,7 @@
 
 #define OCC_CLI_OPTS_HELP                                                        \
     "  --backface-cull    drop the edges of polygons whose front is seen from no\n" \
-    "                     point of the hologram (off by default, as in the seed;\n" \
-    "                     also spelt --backface-culling, --cull-backfaces)\n"        \
+    "                     point of the hologram (off by default, as in the seed)\n" \
     "  --seed N           seed of the random point phases (default: the scene's\n"  \
     "                     random_seed, 1 if it has none)\n"                        \
     "  --zero-phase       every point phase 0 instead of random (dense surfaces\n" \

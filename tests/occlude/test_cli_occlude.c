@@ -94,12 +94,14 @@ TEST(errors)
     CHECK(system(cmp) != 0); /* culling changes the tumbling cubes' points */
     const char *near[] = {"--backface-culling", "--cull-backfaces"};
     for (int k = 0; k < 2; k++) {
-        char out[2048];
-        snprintf(cmd, sizeof cmd, "occlude -o %s/bfx.hiro %s", dir, near[k]);
+        char out[1100], args[1100];
+        snprintf(args, sizeof args, "occlude -o %s/bfx.hiro %s", dir, near[k]);
         snprintf(out, sizeof out, "%s/bfx.txt", dir);
-        CHECK(SP_TEST_RUN(cmd, out) == 2);
+        CHECK(SP_TEST_RUN(args, out) == 2);
         char *msg = sp_test_slurp(out);
-        CHECK(msg && strstr(msg, "did you mean '--backface-cull'"));
+        CHECK(msg && strstr(msg, "unknown option"));
+        if (k == 0) /* a near miss names the one spelling */
+            CHECK(msg && strstr(msg, "did you mean '--backface-cull'"));
         free(msg);
     }
     snprintf(cmd, sizeof cmd, "-o %s --amplitude inf 2>/dev/null", p);

@@ -1,3 +1,0 @@
-objects:
-  - model: {shape: cube}
-    up_axis: z

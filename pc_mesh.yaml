@@ -1,2 +1,0 @@
-objects:
-  - model: cloud_only.xyz

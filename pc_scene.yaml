@@ -1,3 +1,0 @@
-objects:
-  - model: no_such_cloud.xyz
-    representation: points

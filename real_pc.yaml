@@ -1,3 +1,0 @@
-objects:
-  - model: /usr/share/assimp/models/OBJ/testpoints.obj
-    representation: points
