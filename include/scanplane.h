@@ -454,11 +454,11 @@ SP_END_DECLS
 
 /* Stage interfaces, one header each (input -> output in its first comment). */
 #include "scanplane/encode.h"  /* fringe frames -> npy / png / raw + sidecar */
+#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 #include "scanplane/scene.h"   /* scene files, meshes, transforms, animation */
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
-#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 
 #endif /* SCANPLANE_H */

@@ -19,10 +19,12 @@
  *     r(t) = |P1 + t (P2 - P1) - X|,
  * so that a facet of vanishing length is the point source of amplitude E0.
  */
+/* Before the guard: scanplane.h includes scene.h, which needs this
+ * header's types, whichever of the three a file includes first. */
+#include "../scanplane.h"
+
 #ifndef SCANPLANE_FACET_H
 #define SCANPLANE_FACET_H
-
-#include "../scanplane.h"
 
 SP_BEGIN_DECLS
 

@@ -12,6 +12,7 @@
 #define SCANPLANE_SCENE_H
 
 #include "../scanplane.h"
+#include "facet.h"
 
 SP_BEGIN_DECLS
 
@@ -53,7 +54,8 @@ typedef enum sp_representation {
     SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)     */
     SP_REPR_DENSE,         /* later: dense points along face segments */
     SP_REPR_ANISOTROPIC,   /* later                                   */
-    SP_REPR_MICROFACET,    /* later                                   */
+    SP_REPR_MICROFACET,    /* faces tiled with random facets, lit by
+                              the lights (docs/facet.md)              */
     SP_REPR_POINTS         /* each vertex of the model a point source
                               (point clouds; docs/scene.md)            */
 } sp_representation;
@@ -104,6 +106,9 @@ typedef struct sp_object {
                                of `model`, in [0, 1], from the file's
                                intensity or colour channel; NULL: 1 for
                                every point.  Owned (sp_scene_free).       */
+    sp_facet_dist facets;   /* SP_REPR_MICROFACET: the facet distribution
+                               of `facets:` (lengths in um; defaults when
+                               the key is absent; docs/facet.md)          */
 } sp_object;
 
 /* Options of the preview render (scene key `view:`; see preview.h). */

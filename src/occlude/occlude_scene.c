@@ -5,6 +5,7 @@
  * need the scene library.
  */
 #include "scanplane.h"
+#include "occlude/occlude_facet.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -37,7 +38,9 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
                 break;
             }
     }
-    if (!st)
+    if (!st && sp_scene_has_microfacets(sc)) /* facets: occlude_facet.c */
+        st = sp_occlude_meshes_microfacet(ctx, d, sc, m, n, o, out, stats);
+    else if (!st)
         st = sp_occlude_meshes(ctx, d, m, n, o, out, stats);
     for (int i = 0; i < n; i++)
         sp_mesh_free(&m[i]);

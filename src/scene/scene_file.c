@@ -553,7 +553,7 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
     static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate",
+                                       "representation", "animate", "facets",
                                        SP_OBJECT_MODEL_KEYS, NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
@@ -580,7 +580,7 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
     if ((v = lookup(n, "representation")) &&
         (s = parse_representation(pc, v, &o->representation)))
         return s;
-    return SP_OK;
+    return sp_scene_object_facets(pc->ctx, pc->path, n, o); /* facets: (facet_yaml.c) */
 }
 
 static sp_status parse_objects(const pctx *pc, struct fy_node *n, sp_scene *sc)

@@ -21,4 +21,12 @@
 sp_status sp_scene_object_conventions(sp_context *ctx, const char *path,
                                       struct fy_node *object, sp_object *o);
 
+/*
+ * The object's `facets:` (scene_object_facets.c): into o->facets (defaults
+ * when absent); an error when given to an object whose representation is
+ * not microfacet.  Called after `representation:` is read.
+ */
+sp_status sp_scene_object_facets(sp_context *ctx, const char *path,
+                                 struct fy_node *object, sp_object *o);
+
 #endif

@@ -1,0 +1,261 @@
+/*
+ * test_facet_scene.c -- microfacet surfaces in scenes, end to end (scene
+ * file -> occlusion with facets -> fringe -> the viewer):
+ *   - `facets:` keys parse into the object (lengths in um), errors located;
+ *   - every face ∩ scanplane segment is tiled: the facets of a plate cover
+ *     its width in every scanplane it crosses, and lie near its plane;
+ *   - each facet's phase and tilt are the incident wave's at its ends;
+ *   - a smooth plate (zero angle spread) lit obliquely sends its light
+ *     toward the mirror direction only (energy in the eye against eye
+ *     position, sp_view_render);
+ *   - (the rough plate's lobe widening: test_facet_scene_full.c);
+ *   - a microfacet object still occludes: a wireframe square behind it is
+ *     shadowed where the plate covers it.
+ */
+#include "harness.h"
+#include "scanplane.h"
+
+static sp_context ctx_;
+
+/* A 4 x 1.2 mm plate facing the viewer at z = -30 (3 scanplanes of 0.4 mm),
+ * lit from 5 degrees to the right; the display: 3 lines of 16384 samples,
+ * single sideband with a tilted reference so that the viewer keeps the
+ * virtual image alone. */
+static const char *plate_scene(char *buf, size_t n, const char *angle, double light_x)
+{
+    snprintf(buf, n,
+             "display: {scanplanes: 3, samples: 16384, nyquist: single_sideband,\n"
+             "          reference_angle_deg: -9.1, viewer_distance_mm: 600}\n"
+             "lights:\n  - directional: {direction: [%.17g, 0, 1], intensity: 1}\n"
+             "objects:\n"
+             "  - model: {shape: plate, size: [4, 1.2]}\n"
+             "    transform: [{translate: [0, 0, -30]}]\n"
+             "    representation: microfacet\n"
+             "    facets: {length: {uniform: [2, 12]}, angle: %s, seed: 7}\n",
+             light_x, angle);
+    return buf;
+}
+
+static sp_status load_text(const char *text, sp_scene *sc)
+{
+    sp_test_write("facet_scene.yaml", text);
+    return sp_scene_load(&ctx_, "facet_scene.yaml", sc);
+}
+
+TEST(facets_key_parses_and_errors_are_located)
+{
+    sp_scene sc;
+    char buf[2048];
+    CHECK(load_text(plate_scene(buf, sizeof buf, "{gaussian_deg: 3}", 0.1), &sc) == SP_OK);
+    CHECK(sc.nobjects == 1 && sc.objects[0].representation == SP_REPR_MICROFACET);
+    CHECK(sc.objects[0].facets.length == SP_FLEN_UNIFORM && sc.objects[0].facets.len_lo == 2 &&
+          sc.objects[0].facets.len_hi == 12 && sc.objects[0].facets.angle == SP_FANG_GAUSSIAN &&
+          fabs(sc.objects[0].facets.ang_sigma - 3 * M_PI / 180) < 1e-15 &&
+          sc.objects[0].facets.seed == 7);
+    sp_scene_free(&sc);
+    CHECK(load_text("objects:\n  - model: {shape: cube}\n    facets: {angle: {beckmann5: true}}\n", &sc) ==
+          SP_ERR_PARSE);
+    CHECK(strstr(ctx_.error, "facet_scene.yaml:3:14") && strstr(ctx_.error, "microfacet"));
+    CHECK(load_text("objects:\n  - model: {shape: cube}\n    representation: microfacet\n"
+                    "    facets: {angle: {gaussian: 3}}\n", &sc) == SP_ERR_PARSE);
+    CHECK(strstr(ctx_.error, "facet_scene.yaml:4:") && strstr(ctx_.error, "gaussian_deg"));
+    CHECK(load_text("objects:\n  - model: {shape: cube}\n    representation: microfacet\n"
+                    "    facet: {angle: {beckmann5: true}}\n", &sc) == SP_ERR_PARSE);
+    CHECK(strstr(ctx_.error, "did you mean 'facets'"));
+    /* no facets: the defaults (uniform 1-16 um, uniform +-90 deg) */
+    CHECK(load_text("objects:\n  - model: {shape: cube}\n    representation: microfacet\n", &sc) == SP_OK);
+    CHECK(sc.objects[0].facets.len_hi == 16 && sc.objects[0].facets.angle == SP_FANG_UNIFORM);
+    sp_scene_free(&sc);
+}
+
+static sp_status facets_of(const char *angle, double light_x, sp_scene *sc, sp_pointset *ps)
+{
+    char buf[2048];
+    sp_status st = load_text(plate_scene(buf, sizeof buf, angle, light_x), sc);
+    if (st)
+        return st;
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    return sp_occlude_scene(&ctx_, sc, NULL, 0, &o, ps, NULL);
+}
+
+TEST(every_segment_is_tiled_and_lit)
+{
+    sp_scene sc;
+    sp_pointset ps;
+    CHECK(facets_of("{gaussian_deg: 3}", 0.1, &sc, &ps) == SP_OK);
+    double k = sp_display_k(&sc.display);
+    double lx = 0.1 / sqrt(1.01), lz = 1 / sqrt(1.01);
+    for (int j = 0; j < 3; j++) {
+        const sp_line *l = &ps.lines[j];
+        CHECK(l->count > 500);
+        double covered = 0, zdev = 0;
+        for (int i = 0; i < l->count; i++) {
+            const sp_emitter *e = &l->pts[i];
+            CHECK(e->kind == SP_EMIT_FACET && e->object == 0 && e->polygon[0] == 0);
+            covered += fabs(e->x2 - e->x);
+            zdev = fmax(zdev, fmax(fabs(e->z + 30), fabs(e->z2 + 30)));
+            /* the incident plane wave's phase: -k l.P, tilt the difference */
+            double p1 = -k * (lx * e->x + lz * e->z), p2 = -k * (lx * e->x2 + lz * e->z2);
+            double dp = fmod(e->phase - p1, 2 * M_PI);
+            dp = dp > M_PI ? dp - 2 * M_PI : dp < -M_PI ? dp + 2 * M_PI : dp;
+            CHECK_NEAR(dp, 0, 1e-6);
+            CHECK_NEAR(e->tilt, p2 - p1, 1e-9 * fabs(p2 - p1) + 1e-9);
+            CHECK(e->amplitude > 0);
+            CHECK(e->nregions >= 1);
+        }
+        CHECK_NEAR(covered, 4.0, 1e-9); /* the tiling spans the plate exactly */
+        CHECK(zdev < 0.05);             /* roughness of a few um, not mm */
+    }
+    sp_pointset_free(&ps);
+    sp_scene_free(&sc);
+}
+
+/* The energy an eye at x (600 mm) receives from the frame: the sum of its
+ * image, focused on the plate. */
+static double eye_energy(const sp_display *d, const float *frame, double x)
+{
+    sp_view_opts o;
+    sp_view_opts_default(&o);
+    o.eye_x_mm = x;
+    o.focus_mm = -30;
+    o.columns = 200;
+    o.x_min_mm = -6;
+    o.x_max_mm = 6;
+    sp_view_image im;
+    double s = 0;
+    if (sp_view_render(&ctx_, d, frame, &o, &im) == SP_OK)
+        for (int i = 0; i < im.rows * im.cols; i++)
+            s += im.data[i];
+    sp_view_image_free(&im);
+    return s;
+}
+
+/* Energy against eye x from -90 to 90 mm in n steps: the lobe.
+ * Returns the frame (caller frees). */
+static float *lobe(const char *angle, double *x, double *en, int n)
+{
+    sp_scene sc;
+    sp_pointset ps;
+    float *frame = NULL;
+    CHECK(facets_of(angle, tan(5 * M_PI / 180), &sc, &ps) == SP_OK);
+    frame = calloc((size_t)sc.display.scanplanes * sc.display.samples, sizeof *frame);
+    CHECK(sp_fringe_frame(&ctx_, &sc.display, &ps, frame) == SP_OK);
+    for (int i = 0; i < n; i++) {
+        x[i] = -90 + 180.0 * i / (n - 1);
+        en[i] = eye_energy(&sc.display, frame, x[i]);
+    }
+    sp_pointset_free(&ps);
+    sp_scene_free(&sc);
+    return frame;
+}
+
+enum { NEYE = 37 }; /* eyes every 5 mm from -90 to 90 */
+
+static double lobe_width(const double *x, const double *en, int n, double *centre)
+{
+    double s = 0, m = 0, v = 0;
+    for (int i = 0; i < n; i++) {
+        s += en[i];
+        m += en[i] * x[i];
+    }
+    m /= s;
+    for (int i = 0; i < n; i++)
+        v += en[i] * (x[i] - m) * (x[i] - m);
+    *centre = m;
+    return sqrt(v / s);
+}
+
+TEST(smooth_plate_sends_light_toward_the_mirror_direction_only)
+{
+    double x[NEYE], en[NEYE];
+    free(lobe("{uniform_deg: [0, 0]}", x, en, NEYE));
+    /* the mirror: from the plate (0, -30) at -5 degrees to z = 600 */
+    double mirror = -630 * tan(5 * M_PI / 180), peak = 0, far = 0;
+    int at = 0;
+    for (int i = 0; i < NEYE; i++)
+        if (en[i] > peak) {
+            peak = en[i];
+            at = i;
+        }
+    for (int i = 0; i < NEYE; i++)
+        if (fabs(x[i] - mirror) > 8)
+            far = fmax(far, en[i]);
+    double c, w = lobe_width(x, en, NEYE, &c);
+    printf("smooth plate: peak at eye x = %.1f mm (mirror %.1f), lobe centre %.2f, rms width "
+           "%.2f mm, largest energy > 8 mm away %.3g of the peak\n",
+           x[at], mirror, c, w, far / peak);
+    CHECK(peak > 0);
+    CHECK(fabs(x[at] - mirror) <= 3.0);
+    CHECK(fabs(c - mirror) < 2.0);
+    CHECK(far < 1e-3 * peak);
+    CHECK(w < 3.0);
+}
+
+TEST(microfacet_objects_occlude_like_any_other)
+{
+    /* a wireframe square behind the plate: its visible points and regions
+     * are the same whether the plate is a wireframe or a microfacet object
+     * (same masks); the microfacet plate gives facets, not edge points */
+    const char *fmt = "display: {scanplanes: 3, samples: 16384}\n"
+                      "objects:\n"
+                      "  - model: {shape: plate, size: [4, 1.2]}\n"
+                      "    transform: [{translate: [0.5, 0, -30]}]\n"
+                      "    representation: %s\n"
+                      "  - model: {shape: plate, size: [6, 1.2]}\n"
+                      "    transform: [{translate: [-1, 0, -50]}]\n";
+    char buf[1024];
+    sp_pointset ps[2];
+    for (int m = 0; m < 2; m++) {
+        sp_scene sc;
+        snprintf(buf, sizeof buf, fmt, m ? "microfacet" : "wireframe");
+        CHECK(load_text(buf, &sc) == SP_OK);
+        sp_occlude_opts o;
+        sp_occlude_opts_default(&o);
+        CHECK(sp_occlude_scene(&ctx_, &sc, NULL, 0, &o, &ps[m], NULL) == SP_OK);
+        sp_scene_free(&sc);
+    }
+    int behind[2] = {0, 0}, facets = 0, shadowed = 0;
+    for (int j = 0; j < 3; j++) {
+        const sp_line *a = &ps[0].lines[j], *b = &ps[1].lines[j];
+        int ia = 0;
+        for (int i = 0; i < b->count; i++) {
+            const sp_emitter *e = &b->pts[i];
+            if (e->object == 0) {
+                CHECK(e->kind == SP_EMIT_FACET);
+                facets++;
+                continue;
+            }
+            behind[1]++;
+            while (ia < a->count && a->pts[ia].object == 0)
+                ia++;
+            CHECK(ia < a->count);
+            if (ia >= a->count)
+                break;
+            const sp_emitter *w = &a->pts[ia++];
+            CHECK(w->x == e->x && w->z == e->z && w->nregions == e->nregions);
+            for (int r = 0; r < e->nregions && r < w->nregions; r++)
+                CHECK(w->regions[r].start == e->regions[r].start &&
+                      w->regions[r].end == e->regions[r].end);
+            shadowed += e->nregions > 1;
+        }
+        for (int i = 0; i < a->count; i++)
+            behind[0] += a->pts[i].object == 1;
+    }
+    CHECK(behind[0] == behind[1] && behind[0] > 0);
+    CHECK(facets > 1000);
+    CHECK(shadowed > 0); /* the plate does cut some of their regions */
+    sp_pointset_free(&ps[0]);
+    sp_pointset_free(&ps[1]);
+}
+
+int main(void)
+{
+    sp_context_init(&ctx_);
+    ctx_.quiet = 1;
+    RUN(facets_key_parses_and_errors_are_located);
+    RUN(every_segment_is_tiled_and_lit);
+    RUN(smooth_plate_sends_light_toward_the_mirror_direction_only);
+    RUN(microfacet_objects_occlude_like_any_other);
+    return sp_test_summary();
+}
