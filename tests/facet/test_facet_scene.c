@@ -249,6 +249,30 @@ TEST(microfacet_objects_occlude_like_any_other)
     sp_pointset_free(&ps[1]);
 }
 
+TEST(examples_load)
+{
+    static const char *const names[] = {"rough_plates.yaml", "rough_sphere.yaml",
+                                        "bunny_microfacet.yaml"};
+    for (int i = 0; i < 3; i++) {
+        char path[1024], rel[256];
+        snprintf(rel, sizeof rel, "examples/%s", names[i]);
+        sp_test_path(path, sizeof path, "SP_SOURCE_DIR", rel);
+        FILE *probe = i == 2 ? fopen("/usr/share/glmark2/models/bunny.obj", "rb") : NULL;
+        if (probe)
+            fclose(probe);
+        else if (i == 2)
+            continue; /* glmark2-data not installed */
+        sp_scene sc;
+        sp_status st = sp_scene_load(&ctx_, path, &sc);
+        CHECK_MSG(st == SP_OK, "%s: %s", names[i], ctx_.error);
+        if (st)
+            continue;
+        for (int o = 0; o < sc.nobjects; o++)
+            CHECK(sc.objects[o].representation == SP_REPR_MICROFACET);
+        sp_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     sp_context_init(&ctx_);
@@ -257,5 +281,6 @@ int main(void)
     RUN(every_segment_is_tiled_and_lit);
     RUN(smooth_plate_sends_light_toward_the_mirror_direction_only);
     RUN(microfacet_objects_occlude_like_any_other);
+    RUN(examples_load);
     return sp_test_summary();
 }
