@@ -68,14 +68,6 @@ typedef struct mf_env {
     double k;
 } mf_env;
 
-int sp_scene_has_microfacets(const sp_scene *sc)
-{
-    for (int i = 0; i < sc->nobjects; i++)
-        if (sc->objects[i].representation == SP_REPR_MICROFACET)
-            return 1;
-    return 0;
-}
-
 static double wrap_phase(double p)
 {
     double t = fmod(p, 2 * M_PI);
@@ -334,55 +326,4 @@ sp_status sp_microfacet_front(sp_context *ctx, const sp_display *d, sp_pointset 
     }
     free(buf);
     return SP_OK;
-}
-
-sp_status sp_occlude_meshes_microfacet(sp_context *ctx, const sp_display *d,
-                                       const sp_scene *sc, const sp_mesh *meshes, int nmeshes,
-                                       const sp_occlude_opts *o, sp_pointset *out,
-                                       sp_occlude_stats *stats)
-{
-    sp_occlude_opts def;
-    memset(out, 0, sizeof *out);
-    if (!o) {
-        sp_occlude_opts_default(&def);
-        o = &def;
-    }
-    sp_occlude_stats local;
-    memset(&local, 0, sizeof local);
-    sp_pointset pts;
-    sp_maskset ms;
-    memset(&ms, 0, sizeof ms);
-    sp_status st = sp_slice_points(ctx, d, meshes, nmeshes, o, &pts, &local);
-    if (st)
-        return st;
-    /* microfacet objects give facets, not edge points */
-    for (int j = 0; j < pts.nlines; j++) {
-        sp_line *l = &pts.lines[j];
-        int w = 0;
-        for (int i = 0; i < l->count; i++)
-            if (l->pts[i].object < 0 || l->pts[i].object >= nmeshes ||
-                sc->objects[l->pts[i].object].representation != SP_REPR_MICROFACET)
-                l->pts[w++] = l->pts[i];
-        local.points_edges -= (size_t)(l->count - w);
-        l->count = w;
-    }
-    size_t nf = 0;
-    if (!(st = sp_slice_masks(ctx, d, meshes, nmeshes, o, &ms)) &&
-        !(st = sp_microfacet_emit(ctx, d, sc, meshes, nmeshes, &ms, &pts, &nf)) &&
-        !(st = sp_occlude_cull(ctx, d, o, &pts, &local))) {
-        local.points_edges += nf;
-        for (int j = 0; j < ms.nlines; j++)
-            local.masks += (size_t)ms.lines[j].count;
-        if (!(st = sp_occlude_lines(ctx, d, &pts, &ms, o, out, &local)) &&
-            !(st = sp_microfacet_front(ctx, d, out))) {
-            local.points_out = sp_pointset_count(out);
-        }
-    }
-    sp_pointset_free(&pts);
-    sp_maskset_free(&ms);
-    if (st)
-        sp_pointset_free(out);
-    else if (stats)
-        *stats = local;
-    return st;
 }
