@@ -227,7 +227,7 @@ sp_status sp_microfacet_emit(sp_context *ctx, const sp_display *d, const sp_scen
                     sc->objects[ml->v[k].object].representation == SP_REPR_MICROFACET)
                     st = tile_mask(&env, &lctx, j, &ml->v[k], &t, out);
             if (st) {
-#pragma omp critical(sp_microfacet_error)
+#pragma omp critical
                 if (j < first_line) {
                     first_line = j;
                     first = st;
