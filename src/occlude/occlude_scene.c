@@ -8,6 +8,8 @@
  *   wireframe   points on the polygon edges (stage 1, sp_slice_points);
  *   dense       shaded points packed along the face cross-sections
  *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
+ *   points      each vertex on its nearest scanplane (point clouds,
+ *               sp_occlude_cloud_points, occlude_cloud.c); no masks;
  *   microfacet  facets tiling the face cross-sections, lit by the lights
  *               (sp_microfacet_emit, occlude_facet.c, docs/facet.md), cut
  *               to their front after occlusion (sp_microfacet_front);
@@ -16,6 +18,7 @@
  * then go through stages 2 and 5-7 together, except those of dense objects
  * with `occlusion: plane`, which keep only their polygon-plane limit.
  */
+#include "occlude/occlude_cloud.h"
 #include "scanplane.h"
 #include "occlude/occlude_facet.h"
 
@@ -51,6 +54,8 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
             break;
         case SP_REPR_MICROFACET: /* facets, no edge points */
             fp->microfacet = 1;
+            break;
+        case SP_REPR_POINTS: /* its vertices, in occlude_frame; no polygons */
             break;
         case SP_REPR_WIREFRAME:
         case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
@@ -152,6 +157,7 @@ static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_dis
         return sp_fail(ctx, st, "occlusion: out of memory");
     if (!(st = check_opts(ctx, o)) && !(st = sort_objects(ctx, sc, m, &fp)) &&
         !(st = edge_points(ctx, d, m, &fp, o, &pts, &local)) &&
+        !(st = sp_occlude_cloud_points(ctx, d, sc, m, fp.n, o, &pts, &local.points_cloud)) &&
         !(st = sp_slice_masks(ctx, d, m, fp.n, o, &ms)) &&
         !(st = dense_points(ctx, sc, d, &fp, &ms, &pts, &plane, &local)) &&
         !(st = fp.microfacet ? sp_microfacet_emit(ctx, d, sc, m, fp.n, &ms, &pts,
@@ -203,15 +209,9 @@ sp_status sp_occlude_scene(sp_context *ctx, const sp_scene *sc,
     sp_status st = SP_OK;
     for (int i = 0; i < n && !st; i++) {
         st = sp_scene_object_mesh(ctx, sc, i, frame, &m[i]);
-        /* README: objects reaching z >= 0 get a warning; their points
-         * there are culled (stage 2) */
-        for (int v = 0; !st && v < m[i].nverts; v++)
-            if (m[i].vert[v].z >= 0) {
-                sp_warn(ctx, "object '%s' reaches z >= 0 (in front of the hologram) in "
-                             "frame %d: its points there are culled",
-                        sc->objects[i].name, frame);
-                break;
-            }
+        /* points at z >= 0 are culled (stage 2); what an object loses
+         * outside the imaged volume is reported by sp_scene_report (the
+         * CLI's volume check), not here */
     }
     if (!st)
         st = occlude_frame(ctx, sc, d, m, o, out, stats);
