@@ -509,6 +509,7 @@ SP_END_DECLS
 
 /* Stage interfaces, one header each (input -> output in its first comment). */
 #include "scanplane/encode.h"  /* fringe frames -> npy / png / raw + sidecar */
+#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 #include "scanplane/scene.h"   /* scene files, meshes, transforms, animation */
 #include "scanplane/preview.h" /* scene -> 2-D preview image                 */
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
@@ -516,6 +517,5 @@ SP_END_DECLS
 #include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
-#include "scanplane/facet.h"   /* microfacets: facet field, distributions    */
 
 #endif /* SCANPLANE_H */
