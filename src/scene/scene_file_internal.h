@@ -22,6 +22,14 @@ sp_status sp_scene_object_conventions(sp_context *ctx, const char *path,
                                       struct fy_node *object, sp_object *o);
 
 /*
+ * The object's `facets:` (scene_object_facets.c): into o->facets (defaults
+ * when absent); an error when given to an object whose representation is
+ * not microfacet.  Called after `representation:` is read.
+ */
+sp_status sp_scene_object_facets(sp_context *ctx, const char *path,
+                                 struct fy_node *object, sp_object *o);
+
+/*
  * `model: FILE` of an object with `representation: points`: the file's
  * points into o->model (vertices only) and their amplitude factors into
  * o->point_amp (pointcloud.c).  FILE is relative to the scene file.
