@@ -81,7 +81,18 @@ typedef struct sp_occlude_opts {
                               of nearby points.  0: the plain all-pairs loop,
                               every point against every mask (the reference;
                               identical output).                              */
+    int scanplane_first;   /* a band of scanplanes: only lines        */
+    int scanplane_count;   /* scanplane_first .. scanplane_first +
+                              scanplane_count - 1 (clipped to the display)
+                              get points and masks; the others stay empty.
+                              count 0 (the default): every scanplane.  A
+                              line's points do not depend on the band, so a
+                              frame can be computed band by band with the
+                              same result (docs/mpi.md, streaming).         */
 } sp_occlude_opts;
+
+/* The band of o on d as lines *j0..*j1 (j0 > j1 when it holds none). */
+void sp_occlude_band(const sp_display *d, const sp_occlude_opts *o, int *j0, int *j1);
 
 void sp_occlude_opts_default(sp_occlude_opts *o);
 

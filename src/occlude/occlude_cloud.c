@@ -49,8 +49,9 @@ sp_status sp_occlude_cloud_points(sp_context *ctx, const sp_display *d, const sp
                                   sp_pointset *pts, size_t *count)
 {
     *count = 0;
-    int M = d->scanplanes;
+    int M = d->scanplanes, b0, b1;
     double s = d->scanplane_spacing_mm;
+    sp_occlude_band(d, o, &b0, &b1);
     for (int i = 0; i < n && i < sc->nobjects; i++) {
         const sp_object *ob = &sc->objects[i];
         if (ob->representation != SP_REPR_POINTS)
@@ -63,6 +64,8 @@ sp_status sp_occlude_cloud_points(sp_context *ctx, const sp_display *d, const sp
                 continue; /* on no scanplane */
             int j = (int)lround(jf);
             j = j < 0 ? 0 : j >= M ? M - 1 : j;
+            if (j < b0 || j > b1)
+                continue; /* outside the band asked for */
             double a = o->amplitude * (ob->point_amp ? ob->point_amp[v] : 1.0);
             sp_emitter e = sp_emitter_make(p.x, p.z, a, cloud_phase(o, i, v));
             e.object = i;

@@ -129,7 +129,23 @@ static sp_status check_opts(sp_context *ctx, const sp_occlude_opts *o)
     if (!isfinite(o->amplitude))
         return sp_fail(ctx, SP_ERR_INVALID,
                        "occlusion options: amplitude must be finite, not %g", o->amplitude);
+    if (o->scanplane_first < 0 || o->scanplane_count < 0)
+        return sp_fail(ctx, SP_ERR_INVALID, "occlusion options: the band of scanplanes "
+                       "(first %d, count %d) must not be negative", o->scanplane_first,
+                       o->scanplane_count);
     return SP_OK;
+}
+
+/* Lines outside the band (o->scanplane_first/count) emptied.  The slicers
+ * honour the band themselves; this keeps a representation that does not
+ * from giving points outside it. */
+static void clip_to_band(const sp_display *d, const sp_occlude_opts *o, sp_pointset *ps)
+{
+    int b0, b1;
+    sp_occlude_band(d, o, &b0, &b1);
+    for (int j = 0; j < ps->nlines; j++)
+        if (j < b0 || j > b1)
+            ps->lines[j].count = 0;
 }
 
 static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
@@ -153,6 +169,7 @@ static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_dis
         !(st = sp_occlude_cloud_points(ctx, d, sc, m, fp.n, o, &pts, &local.points_cloud)) &&
         !(st = sp_slice_masks(ctx, d, m, fp.n, o, &ms)) &&
         !(st = dense_points(ctx, sc, d, &fp, &ms, &pts, &plane, &local)) &&
+        (clip_to_band(d, o, &pts), clip_to_band(d, o, &plane), 1) &&
         !(st = sp_occlude_cull(ctx, d, o, &pts, &local)) &&
         !(st = sp_occlude_cull(ctx, d, o, &plane, &local))) {
         for (int j = 0; j < ms.nlines; j++)

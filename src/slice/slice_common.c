@@ -34,6 +34,17 @@ void sp_slice_plane_range(const sp_display *d, double y_lo, double y_hi,
     *j1 = hi;
 }
 
+void sp_occlude_band(const sp_display *d, const sp_occlude_opts *o, int *j0, int *j1)
+{
+    *j0 = 0;
+    *j1 = d->scanplanes - 1;
+    if (!o || o->scanplane_count <= 0)
+        return;
+    long first = o->scanplane_first, last = first + (long)o->scanplane_count - 1;
+    *j0 = first > 0 ? (int)(first < d->scanplanes ? first : d->scanplanes) : 0;
+    *j1 = last < d->scanplanes - 1 ? (int)last : d->scanplanes - 1;
+}
+
 int sp_slice_nearest_plane(const sp_display *d, double y)
 {
     double j = 0.5 * (d->scanplanes - 1) - y / d->scanplane_spacing_mm;

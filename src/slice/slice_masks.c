@@ -306,9 +306,11 @@ sp_status sp_slice_masks(sp_context *ctx, const sp_display *d,
     size_t npolys = 0;
     for (int i = 0; i < nmeshes; i++)
         npolys += (size_t)meshes[i].npolys;
+    int b0, b1; /* the band of scanplanes asked for (all by default) */
+    sp_occlude_band(d, o, &b0, &b1);
     if (!failed) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(sp_context_threads(ctx)) if (npolys > 2000)
-        for (int j = 0; j < d->scanplanes; j++) {
+        for (int j = b0; j <= b1; j++) {
             int bad;
 #pragma omp atomic read
             bad = failed;

@@ -177,8 +177,11 @@ static sp_status slice_steep(const sp_display *d, sp_vec3 p, sp_vec3 q,
                              const int poly[2], int object,
                              const sp_occlude_opts *o, sp_pointset *ps)
 {
-    int j0, j1;
+    int j0, j1, b0, b1;
     sp_slice_plane_range(d, p.y, q.y, o->geom_eps_mm, &j0, &j1);
+    sp_occlude_band(d, o, &b0, &b1);
+    j0 = j0 > b0 ? j0 : b0;
+    j1 = j1 < b1 ? j1 : b1;
     double dy = q.y - p.y;
     for (int j = j0; j <= j1; j++) {
         double y = sp_display_scanplane_y(d, j);
@@ -207,17 +210,36 @@ static sp_status slice_shallow(const sp_display *d, sp_vec3 p, sp_vec3 q,
     double nd = ceil(len / s);
     if (nd > 1e8)
         return SP_ERR_RANGE;
-    int n = nd < 1 ? 1 : (int)nd;
+    int n = nd < 1 ? 1 : (int)nd, b0, b1;
+    sp_occlude_band(d, o, &b0, &b1);
     for (int i = 0; i < n; i++) {
         sp_vec3 x = lerp3(p, q, (i + 0.5) / n);
         int j = sp_slice_nearest_plane(d, x.y);
-        if (j < 0)
-            continue;
+        if (j < b0 || j > b1)
+            continue; /* on no scanplane, or outside the band */
         sp_status st = add_point(ps, j, x, poly, object, o);
         if (st)
             return st;
     }
     return SP_OK;
+}
+
+/* 0 when an edge from height y_lo to y_hi gives no point to the band of
+ * o: a point goes to a scanplane within half a spacing of its y (steep
+ * edges: exactly at it), so edges further than that from the band's lines
+ * are skipped before any point is made (a margin keeps rounding safe). */
+static int edge_meets_band(const sp_display *d, const sp_occlude_opts *o, double y_lo,
+                           double y_hi)
+{
+    int b0, b1;
+    sp_occlude_band(d, o, &b0, &b1);
+    if (b0 > b1)
+        return 0;
+    if (b0 == 0 && b1 == d->scanplanes - 1)
+        return 1;
+    double reach = 0.51 * d->scanplane_spacing_mm + o->geom_eps_mm;
+    return y_hi >= sp_display_scanplane_y(d, b1) - reach &&
+           y_lo <= sp_display_scanplane_y(d, b0) + reach;
 }
 
 static sp_status slice_edge(const sp_display *d, const sp_mesh *m,
@@ -233,6 +255,8 @@ static sp_status slice_edge(const sp_display *d, const sp_mesh *m,
     double top = sp_display_scanplane_y(d, 0), bot = sp_display_scanplane_y(d, d->scanplanes - 1);
     if (q.y < bot - o->geom_eps_mm || p.y > top + o->geom_eps_mm)
         return SP_OK; /* wholly above or below the scanplanes */
+    if (!edge_meets_band(d, o, p.y, q.y))
+        return SP_OK;
     double h = hypot(q.x - p.x, q.z - p.z);
     if (q.y - p.y >= h && q.y - p.y > 0)
         return slice_steep(d, p, q, e->poly, object, o, ps);
