@@ -106,6 +106,8 @@ typedef struct sp_occlude_stats {
     size_t points_dense;   /* points emitted by dense objects (docs/dense.md:
                               after view-zone culling and the plane limit,
                               before stage 2)                                */
+    size_t points_facets;  /* microfacet facets made (docs/facet.md), one per
+                              facet and light, before stage 2                */
     size_t masks;          /* obstructor masks over all scanplanes          */
     size_t tests;          /* point-mask pairs examined in stage 5           */
     size_t shadows;        /* shadows inserted                               */

@@ -211,6 +211,8 @@ void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
     fprintf(f, "%zu points from edges, ", st->points_edges);
     if (st->points_dense)
         fprintf(f, "%zu dense, ", st->points_dense);
+    if (st->points_facets)
+        fprintf(f, "%zu facets, ", st->points_facets);
     fprintf(f, "%zu culled, %zu fully occluded, %zu written; "
                "%zu masks (%.1f per scanplane)",
             st->points_culled, st->points_dropped, st->points_out,

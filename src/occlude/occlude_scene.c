@@ -10,13 +10,17 @@
  *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
  *   points      each vertex on its nearest scanplane (point clouds,
  *               sp_occlude_cloud_points, occlude_cloud.c); no masks;
- *   anisotropic, microfacet: wireframes until their stages exist.
+ *   microfacet  facets tiling the face cross-sections, lit by the lights
+ *               (sp_microfacet_emit, occlude_facet.c, docs/facet.md), cut
+ *               to their front after occlusion (sp_microfacet_front);
+ *   anisotropic: a wireframe until its stage exists.
  * Every object's faces occlude (stages 3-4, sp_slice_masks); the emitters
  * then go through stages 2 and 5-7 together, except those of dense objects
  * with `occlusion: plane`, which keep only their polygon-plane limit.
  */
 #include "occlude/occlude_cloud.h"
 #include "scanplane.h"
+#include "occlude/occlude_facet.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -28,6 +32,7 @@ typedef struct frame_parts {
     unsigned char *edges;      /* [n] 1: the object gives edge points      */
     sp_dense_object *dense;    /* the dense objects                        */
     int ndense;
+    int microfacet;            /* some object is a microfacet surface      */
 } frame_parts;
 
 /* The dispatch on representation.  A new representation adds a case here
@@ -47,11 +52,13 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
         case SP_REPR_DENSE:
             fp->dense[fp->ndense++] = sp_dense_object_of(sc, i, base, &m[i]);
             break;
+        case SP_REPR_MICROFACET: /* facets, no edge points */
+            fp->microfacet = 1;
+            break;
         case SP_REPR_POINTS: /* its vertices, in occlude_frame; no polygons */
             break;
         case SP_REPR_WIREFRAME:
         case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
-        case SP_REPR_MICROFACET:  /* issue 10: wireframe until then */
         default:
             fp->edges[i] = 1;
             break;
@@ -169,6 +176,8 @@ static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_dis
         !(st = sp_occlude_cloud_points(ctx, d, sc, m, fp.n, o, &pts, &local.points_cloud)) &&
         !(st = sp_slice_masks(ctx, d, m, fp.n, o, &ms)) &&
         !(st = dense_points(ctx, sc, d, &fp, &ms, &pts, &plane, &local)) &&
+        !(st = fp.microfacet ? sp_microfacet_emit(ctx, d, sc, m, fp.n, &ms, &pts,
+                                                  &local.points_facets) : SP_OK) &&
         (clip_to_band(d, o, &pts), clip_to_band(d, o, &plane), 1) &&
         !(st = sp_occlude_cull(ctx, d, o, &pts, &local)) &&
         !(st = sp_occlude_cull(ctx, d, o, &plane, &local))) {
@@ -178,6 +187,8 @@ static sp_status occlude_frame(sp_context *ctx, const sp_scene *sc, const sp_dis
         if (!st && sp_pointset_count(&plane) > 0 &&
             !(st = sp_occlude_lines(ctx, d, &plane, NULL, o, &seen, &local)))
             st = append_points(ctx, out, &seen);
+        if (!st && fp.microfacet && !(st = sp_microfacet_front(ctx, d, out)))
+            local.points_out = sp_pointset_count(out);
         if (st)
             sp_pointset_free(out);
     }
