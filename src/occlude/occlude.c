@@ -169,30 +169,17 @@ sp_status sp_occlude_point(const sp_display *d, const sp_emitter *e,
 /* Stages 5-7 per scanplane                                            */
 /* ------------------------------------------------------------------ */
 
-/* The last extent starting at or before x (binary search); -1 if none. */
-static int last_starting_by(const sp_extent_list *l, double x)
+sp_status occ_reserve_line(sp_pointset *out, int j, int n)
 {
-    int a = 0, b = l->count;
-    while (a < b) {
-        int mid = (a + b) / 2;
-        if (l->v[mid].start <= x)
-            a = mid + 1;
-        else
-            b = mid;
-    }
-    return a - 1;
-}
-
-int occ_covers(const sp_extent_list *l, double lo, double hi, double tol)
-{
-    int k = last_starting_by(l, lo + tol);
-    return k >= 0 && l->v[k].end >= hi - tol;
-}
-
-int occ_contains(const sp_extent_list *l, double lo, double hi)
-{
-    int k = last_starting_by(l, lo);
-    return k >= 0 && l->v[k].end >= hi;
+    sp_line *l = &out->lines[j];
+    if (n <= l->cap)
+        return SP_OK;
+    sp_emitter *p = realloc(l->pts, (size_t)n * sizeof *p);
+    if (!p)
+        return SP_ERR_NOMEM;
+    l->pts = p;
+    l->cap = n;
+    return SP_OK;
 }
 
 /* The all-pairs loop over one line. */
@@ -205,6 +192,8 @@ static sp_status occlude_line(const sp_display *d, const sp_line *pts,
     sp_extents_init(&occ);
     sp_extents_init(&vis);
     int nm = ml ? ml->count : 0;
+    if (pts->count > 0 && occ_reserve_line(out, j, pts->count))
+        st = SP_ERR_NOMEM;
     for (int i = 0; i < pts->count && !st; i++) {
         const sp_emitter *e = &pts->pts[i];
         double lo, hi;

@@ -58,8 +58,11 @@
  * a candidate.  Then each point starts from C plus its own input gaps and
  * inserts the exact sp_mask_shadow of every candidate that is not its own:
  * the all-pairs loop restricted to the masks that can change the answer.
- * In range-only mode the window is the hull of the points' spans widened by
- * 2 merge_tol: shadows beyond it cannot reach a span through the merge.
+ * The window of a point is the hull of its input regions within its span
+ * (the span when it has none), widened by 2 merge_tol: outside the hull the
+ * hologram is occluded for it already (its input gaps), beyond the span it
+ * does not count, and a shadow beyond the widened window cannot reach
+ * either through the merge.  The group's window is the hull of its points'.
  *
  * Cost per scanplane: O(M log M) to build; per group O(k log M) nodes
  * where k is the number of places where the occluders' union has an edge
@@ -89,14 +92,20 @@
 #include <omp.h>
 #endif
 
-enum { GROUP_MAX = 64, GROUP_POLYS = 16 };
+#ifndef GROUP_MAX
+#define GROUP_MAX 64
+#endif
+enum { GROUP_POLYS = 16 };
+#define COMP_MAX 32 /* components of a point's union kept unsorted */
 #ifndef GROUP_SIZE_MM
 #define GROUP_SIZE_MM 0.5
 #endif
 
-/* A usable point of the line: its source and its visibility span. */
+/* A usable point of the line: its source, its visibility span, and the part
+ * of the span its input regions can reach (their hull; the span when it has
+ * none): outside that hull the hologram is occluded for it already. */
 typedef struct occ_pt {
-    double px, pz, lo, hi;
+    double px, pz, lo, hi, a, b;
 } occ_pt;
 
 typedef struct pt_key {
@@ -119,18 +128,25 @@ typedef struct occ_res {
 typedef struct line_ws {
     occ_tree tree;
     occ_pt *pt;
-    pt_key *keys;
+    pt_key *keys, *keys2; /* keys2: radix sort scratch */
     occ_res *res;
     int cap_pt;
     occ_grp *grp;
     int ngrp, nkeys, cap_grp;
 } line_ws;
 
+/* A candidate mask (position in tree.mask) and its bound for the group. */
+typedef struct occ_cand {
+    double s0, s1;
+    int pos;
+} occ_cand;
+
 /* Per thread: reusable scratch. */
 typedef struct thread_ws {
     int *stack, *cand, *own;
-    double *width; /* of each candidate's bound */
-    int cap_stack, cap_cand, cap_own, cap_width, ncand, nown;
+    occ_cand *cb; /* candidates with their bounds, during the walk */
+    sp_extent *sh; /* a point's shadows before they are merged */
+    int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
     sp_extent_list ug, occ, vis, tmp, gaps, common;
     sp_extent *rb; /* regions of this thread's points, this line */
     size_t rn, rcap;
@@ -192,12 +208,30 @@ static unsigned long long spread(unsigned long long v)
     return v;
 }
 
-static int cmp_key(const void *pa, const void *pb)
+/* Sorts keys[0..n-1] by key (40 bits), stable: four passes of an 11-bit
+ * counting sort through tmp. */
+static void radix_keys(pt_key *keys, pt_key *tmp, int n)
 {
-    const pt_key *a = pa, *b = pb;
-    if (a->key != b->key)
-        return a->key < b->key ? -1 : 1;
-    return a->i - b->i;
+    if (n < 128) { /* short lines: insertion sort (stable too) */
+        for (int i = 1; i < n; i++) {
+            pt_key x = keys[i];
+            int k = i;
+            for (; k > 0 && keys[k - 1].key > x.key; k--)
+                keys[k] = keys[k - 1];
+            keys[k] = x;
+        }
+        return;
+    }
+    for (int shift = 0; shift < 44; shift += 11) {
+        int count[2049] = {0};
+        for (int i = 0; i < n; i++)
+            count[((keys[i].key >> shift) & 2047) + 1]++;
+        for (int d = 0; d < 2048; d++)
+            count[d + 1] += count[d];
+        for (int i = 0; i < n; i++)
+            tmp[count[(keys[i].key >> shift) & 2047]++] = keys[i];
+        memcpy(keys, tmp, (size_t)n * sizeof *keys);
+    }
 }
 
 static sp_status line_reserve(line_ws *L, int n)
@@ -216,13 +250,16 @@ static sp_status line_reserve(line_ws *L, int n)
     pt_key *k = realloc(L->keys, (size_t)c * sizeof *k);
     if (k)
         L->keys = k;
+    pt_key *k2 = realloc(L->keys2, (size_t)c * sizeof *k2);
+    if (k2)
+        L->keys2 = k2;
     occ_res *r = realloc(L->res, (size_t)c * sizeof *r);
     if (r)
         L->res = r;
     occ_grp *g = realloc(L->grp, (size_t)c * sizeof *g);
     if (g)
         L->grp = g;
-    if (!p || !k || !r || !g)
+    if (!p || !k || !k2 || !r || !g)
         return SP_ERR_NOMEM;
     L->cap_pt = L->cap_grp = c;
     return SP_OK;
@@ -247,6 +284,12 @@ static sp_status prepare_points(const sp_display *d, const sp_line *pts,
         }
         if (!o->range_only)
             sp_display_extent(d, &p->lo, &p->hi);
+        p->a = p->lo, p->b = p->hi;
+        for (int r = 0; r < e->nregions; r++) { /* the hull of the input regions */
+            p->a = r ? dmin(p->a, e->regions[r].start) : e->regions[r].start;
+            p->b = r ? dmax(p->b, e->regions[r].end) : e->regions[r].end;
+        }
+        p->a = dmax(p->a, p->lo), p->b = dmin(p->b, p->hi);
         occ_source(e, &p->px, &p->pz);
         if (!(fabs(p->px) < 1e12 && fabs(p->pz) < 1e12)) { /* never grouped */
             L->res[i].cnt = -2;
@@ -265,7 +308,7 @@ static sp_status prepare_points(const sp_display *d, const sp_line *pts,
         L->keys[k].key = spread(qx) | spread(qz) << 1;
     }
     if (L->nkeys > 1)
-        qsort(L->keys, (size_t)L->nkeys, sizeof *L->keys, cmp_key);
+        radix_keys(L->keys, L->keys2, L->nkeys);
     return SP_OK;
 }
 
@@ -389,29 +432,29 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
     gc->gx1 = gc->gz1 = -HUGE_VAL;
     gc->tol = tol;
     gc->eps = o->geom_eps_mm;
-    int all_regions = 1, polys[2 * GROUP_MAX], np = 0;
+    int all_regions = 1, polys[GROUP_POLYS], np = 0;
     for (int k = 0; k < g->count; k++) {
         int i = L->keys[g->first + k].i;
         const occ_pt *p = &L->pt[i];
         const sp_emitter *e = &pts->pts[i];
         gc->gx0 = dmin(gc->gx0, p->px), gc->gx1 = dmax(gc->gx1, p->px);
         gc->gz0 = dmin(gc->gz0, p->pz), gc->gz1 = dmax(gc->gz1, p->pz);
-        lo = dmin(lo, p->lo), hi = dmax(hi, p->hi);
+        lo = dmin(lo, p->a), hi = dmax(hi, p->b);
         all_regions &= e->nregions >= 0;
-        for (int s = 0; s < 2; s++)
-            if (e->polygon[s] >= 0)
-                polys[np++] = e->polygon[s];
+        for (int s = 0; s < 2; s++) /* distinct: at most GROUP_POLYS */
+            add_poly(polys, &np, e->polygon[s]);
     }
     gc->w0 = dmax(lo - 2 * tol, h0);
     gc->w1 = dmin(hi + 2 * tol, h1);
     group_rectangle(L, g, gc);
     w->nown = 0;
     for (int k = 0; k < np; k++) {
-        int first, n = occ_tree_polygon(&L->tree, polys[k], &first);
-        if (grow_ints(&w->own, &w->cap_own, w->nown + n))
-            return SP_ERR_NOMEM;
-        for (int q = 0; q < n; q++)
-            w->own[w->nown++] = L->tree.pp[first + q].pos;
+        for (int pos = occ_tree_polygon(&L->tree, polys[k]); pos >= 0;
+             pos = L->tree.ppnext[pos]) {
+            if (grow_ints(&w->own, &w->cap_own, w->nown + 1))
+                return SP_ERR_NOMEM;
+            w->own[w->nown++] = pos;
+        }
     }
     if (w->nown > 1)
         qsort(w->own, (size_t)w->nown, sizeof *w->own, cmp_int);
@@ -470,9 +513,7 @@ static int shadow_bound(const occ_tree *t, const occ_node *n, const grp_ctx *g, 
 {
     double X0 = n->x0, X1 = n->x1, Z0 = n->z0, Z1 = n->z1 < 0 ? n->z1 : 0;
     double lo, hi;
-    if (n->child[0] < 0 && Z0 > g->rz1 && n->z1 <= 0) {
-        leaf_bound(&t->mask[n->lo], g, &lo, &hi);
-    } else if (Z0 > g->gz1) { /* wholly in front of every point: case 2 for all */
+    if (Z0 > g->gz1) { /* wholly in front of every point: case 2 for all */
         hi = X1 >= g->gx0 ? proj(g->gx0, g->gz1, X1, Z0) : proj(g->gx0, g->gz0, X1, Z1);
         lo = X0 <= g->gx1 ? proj(g->gx1, g->gz1, X0, Z0) : proj(g->gx1, g->gz0, X0, Z1);
         lo -= pad(lo);
@@ -489,6 +530,19 @@ static int shadow_bound(const occ_tree *t, const occ_node *n, const grp_ctx *g, 
         lo = -HUGE_VAL;
         hi = HUGE_VAL;
     }
+    *s0 = dmax(lo, g->w0);
+    *s1 = dmin(hi, g->w1);
+    return *s0 <= *s1;
+}
+
+/* shadow_bound, tightened for a leaf wholly in front of the rectangle. */
+static int leaf_shadow_bound(const occ_tree *t, const occ_node *n, const grp_ctx *g,
+                             double *s0, double *s1)
+{
+    if (!(n->z0 > g->rz1 && n->z1 <= 0))
+        return 1;
+    double lo, hi;
+    leaf_bound(&t->mask[n->lo], g, &lo, &hi);
     *s0 = dmax(lo, g->w0);
     *s1 = dmin(hi, g->w1);
     return *s0 <= *s1;
@@ -521,9 +575,10 @@ static int aggregate(const occ_node *n, const grp_ctx *g, double *c0, double *c1
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int r = 0; r < 4; r++) {
         double vx = n->rep[r][0], vz = n->rep[r][1];
-        /* over the group: proj decreases with px; monotone in pz */
-        double sup = dmax(proj(g->gx0, g->gz0, vx, vz), proj(g->gx0, g->gz1, vx, vz));
-        double inf = dmin(proj(g->gx1, g->gz0, vx, vz), proj(g->gx1, g->gz1, vx, vz));
+        /* over the group: proj decreases with px, and increases with pz
+         * when vx > px, decreases when vx < px */
+        double sup = proj(g->gx0, vx >= g->gx0 ? g->gz1 : g->gz0, vx, vz);
+        double inf = proj(g->gx1, vx >= g->gx1 ? g->gz0 : g->gz1, vx, vz);
         lo = dmin(lo, sup);
         hi = dmax(hi, inf);
     }
@@ -532,6 +587,21 @@ static int aggregate(const occ_node *n, const grp_ctx *g, double *c0, double *c1
     *c0 = lo + b + pad(lo);
     *c1 = hi - b - pad(hi);
     return *c1 > *c0;
+}
+
+static int grow_cands(thread_ws *w, int n)
+{
+    if (n <= w->cap_cb)
+        return 0;
+    int c = w->cap_cb ? 2 * w->cap_cb : 64;
+    while (c < n)
+        c *= 2;
+    occ_cand *p = realloc(w->cb, (size_t)c * sizeof *p);
+    if (!p)
+        return 1;
+    w->cb = p;
+    w->cap_cb = c;
+    return 0;
 }
 
 /* The walk over the tree for one group: w->ug gains the certain intervals,
@@ -553,6 +623,9 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         double s0, s1, c0, c1;
         if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
             continue;
+        if (n->child[0] < 0 &&
+            (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)))
+            continue;
         if (n->chain && n->z0 > g->gz1 && !holds_own(n, g) && aggregate(n, g, &c0, &c1)) {
             if (sp_extents_insert(&w->ug, c0, c1, g->tol))
                 return SP_ERR_NOMEM;
@@ -560,9 +633,9 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
                 continue;
         }
         if (n->child[0] < 0) {
-            if (grow_ints(&w->cand, &w->cap_cand, w->ncand + 1))
+            if (grow_cands(w, w->ncand + 1))
                 return SP_ERR_NOMEM;
-            w->cand[w->ncand++] = (int)(n - t->node);
+            w->cb[w->ncand++] = (occ_cand){s0, s1, n->lo};
             continue;
         }
         if (grow_ints(&w->stack, &w->cap_stack, sp + 2))
@@ -572,29 +645,16 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         w->stack[sp++] = n->child[1 - near];
         w->stack[sp++] = n->child[near];
     }
-    /* Candidates whose bound the later aggregates cover add nothing; the
-     * rest go widest bound first, so that hidden points stop early. */
-    if (w->ncand > w->cap_width) {
-        double *p = realloc(w->width, (size_t)w->cap_cand * sizeof *p);
-        if (!p)
-            return SP_ERR_NOMEM;
-        w->width = p;
-        w->cap_width = w->cap_cand;
-    }
+    /* Candidates whose bound the later aggregates cover add nothing (the
+     * rest stay in walk order: nearer the hologram first). */
     int k = 0;
-    for (int q = 0; q < w->ncand; q++) {
-        const occ_node *n = &t->node[w->cand[q]];
-        double s0, s1;
-        if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
-            continue;
-        int at = k++;
-        for (; at > 0 && w->width[at - 1] < s1 - s0; at--) {
-            w->width[at] = w->width[at - 1];
-            w->cand[at] = w->cand[at - 1];
-        }
-        w->width[at] = s1 - s0;
-        w->cand[at] = n->lo;
-    }
+    for (int q = 0; q < w->ncand; q++)
+        if (!occ_contains(&w->ug, w->cb[q].s0, w->cb[q].s1))
+            w->cb[k++] = w->cb[q];
+    if (grow_ints(&w->cand, &w->cap_cand, k))
+        return SP_ERR_NOMEM;
+    for (int q = 0; q < k; q++)
+        w->cand[q] = w->cb[q].pos;
     w->ncand = k;
     return SP_OK;
 }
@@ -636,7 +696,84 @@ static sp_status copy_list(const sp_extent_list *a, sp_extent_list *b)
     return SP_OK;
 }
 
-/* Stages 5-7 for point i from the group's certain list and candidates. */
+/* Sorts v[0..n-1] by start: quicksort (median of three) down to runs of
+ * 16, then one insertion pass (glibc's qsort costs several times more on
+ * these short arrays). */
+static void sort_starts(sp_extent *v, int n)
+{
+    while (n > 16) {
+        double a = v[0].start, b = v[n / 2].start, c = v[n - 1].start;
+        double piv = a < b ? (b < c ? b : a < c ? c : a) : (a < c ? a : b < c ? c : b);
+        int i = 0, j = n - 1;
+        while (i <= j) {
+            while (v[i].start < piv)
+                i++;
+            while (v[j].start > piv)
+                j--;
+            if (i <= j) {
+                sp_extent t = v[i];
+                v[i++] = v[j];
+                v[j--] = t;
+            }
+        }
+        if (j + 1 < n - i) { /* recurse on the smaller part */
+            sort_starts(v, j + 1);
+            v += i, n -= i;
+        } else {
+            sort_starts(v + i, n - i);
+            n = j + 1;
+        }
+    }
+    for (int i = 1; i < n; i++) {
+        sp_extent x = v[i];
+        int k = i;
+        for (; k > 0 && v[k - 1].start > x.start; k--)
+            v[k] = v[k - 1];
+        v[k] = x;
+    }
+}
+
+/* w->occ = the union of w->sh[0..n-1], merged within tol: the same closure
+ * sp_extents_insert builds, in one sort and one sweep. */
+static sp_status merge_shadows(thread_ws *w, int n, double tol)
+{
+    sp_extent *v = w->sh;
+    sort_starts(v, n);
+    if (n > w->occ.cap) {
+        sp_extent *q = realloc(w->occ.v, (size_t)n * sizeof *q);
+        if (!q)
+            return SP_ERR_NOMEM;
+        w->occ.v = q;
+        w->occ.cap = n;
+    }
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        if (m > 0 && w->occ.v[m - 1].end >= v[i].start - tol) { /* touching */
+            if (v[i].end > w->occ.v[m - 1].end)
+                w->occ.v[m - 1].end = v[i].end;
+        } else {
+            w->occ.v[m++] = v[i];
+        }
+    }
+    w->occ.count = m;
+    return SP_OK;
+}
+
+static int push_shadow(thread_ws *w, int n, double s0, double s1)
+{
+    if (n == w->cap_sh) {
+        int c = w->cap_sh ? 2 * w->cap_sh : 64;
+        sp_extent *q = realloc(w->sh, (size_t)c * sizeof *q);
+        if (!q)
+            return -1;
+        w->sh = q;
+        w->cap_sh = c;
+    }
+    w->sh[n] = (sp_extent){s0, s1};
+    return n + 1;
+}
+
+/* Stages 5-7 for one point from the group's certain list and candidates. */
 static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt *p,
                             double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
                             occ_res *r, int buf)
@@ -650,20 +787,46 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         w->c.dropped++;
         return SP_OK;
     }
-    int nwild = t->nmask - t->ntree; /* wild masks: tested for every point */
-    for (int q = 0; q < w->ncand + nwild; q++) {
-        const sp_mask *m = &t->mask[q < w->ncand ? w->cand[q] : t->ntree + q - w->ncand];
+    /* The union as a short unsorted list of components, each new shadow
+     * merged by the predicate of sp_extents_insert; past COMP_MAX
+     * components the rest are appended and merged by one sort. */
+    int n = 0, nwild = t->nmask - t->ntree, shadows = 0; /* wild: tested for all */
+    for (int k = 0; k < w->occ.count && n >= 0; k++)
+        n = push_shadow(w, n, w->occ.v[k].start, w->occ.v[k].end);
+    int merged = n; /* w->sh[0..merged-1] are disjoint components */
+    for (int q = 0; q < w->ncand + nwild && n >= 0; q++) {
+        int pos = q < w->ncand ? w->cand[q] : t->ntree + q - w->ncand;
+        const sp_mask *m = &t->mask[pos];
         if (occ_own_mask(e, m))
             continue;
         w->c.tests++;
-        if (occ_shadow(p->px, p->pz, m, h0, h1, o->geom_eps_mm, &s0, &s1)) {
-            w->c.shadows++;
-            if (sp_extents_insert(&w->occ, s0, s1, tol))
-                return SP_ERR_NOMEM;
-            if (occ_covers(&w->occ, p->lo, p->hi, tol))
-                break; /* hidden: the rest cannot make it visible */
+        if (!occ_shadow_len(p->px, p->pz, m, t->len[pos], h0, h1, o->geom_eps_mm, &s0, &s1))
+            continue;
+        shadows++;
+        if (merged < n || merged >= COMP_MAX) { /* sorting at the end */
+            n = push_shadow(w, n, s0, s1);
+            continue;
         }
+        for (int k = 0; k < merged;) {
+            const sp_extent *c = &w->sh[k];
+            if (c->end >= s0 - tol && c->start <= s1 + tol) { /* touching: absorb */
+                s0 = dmin(s0, c->start), s1 = dmax(s1, c->end);
+                w->sh[k] = w->sh[--merged];
+                k = 0;
+            } else {
+                k++;
+            }
+        }
+        n = push_shadow(w, merged, s0, s1);
+        merged = n;
+        if (s0 <= p->lo + tol && s1 >= p->hi - tol)
+            break; /* hidden: the rest cannot make it visible */
     }
+    if (n < 0)
+        return SP_ERR_NOMEM;
+    w->c.shadows += (size_t)shadows;
+    if (merge_shadows(w, n, tol))
+        return SP_ERR_NOMEM;
     if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
         w->c.dropped++;
         return SP_OK;
@@ -740,6 +903,11 @@ static sp_status prepare_line(const sp_display *d, const sp_line *pts, const sp_
 static sp_status write_line(const sp_line *pts, const line_ws *L, const thread_ws *ws,
                             sp_pointset *out, int j)
 {
+    int n = 0;
+    for (int i = 0; i < pts->count; i++)
+        n += L->res[i].cnt > 0;
+    if (n > 0 && occ_reserve_line(out, j, n))
+        return SP_ERR_NOMEM;
     for (int i = 0; i < pts->count; i++) {
         const occ_res *r = &L->res[i];
         if (r->cnt <= 0)
@@ -757,7 +925,8 @@ static void thread_ws_free(thread_ws *w)
 {
     free(w->stack);
     free(w->cand);
-    free(w->width);
+    free(w->cb);
+    free(w->sh);
     free(w->own);
     free(w->rb);
     sp_extents_free(&w->ug);
@@ -771,7 +940,7 @@ static void thread_ws_free(thread_ws *w)
 static size_t thread_ws_bytes(const thread_ws *w)
 {
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
-               (size_t)w->cap_width * sizeof(double) +
+               (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
@@ -784,6 +953,7 @@ static void line_ws_free(line_ws *L)
     occ_tree_free(&L->tree);
     free(L->pt);
     free(L->keys);
+    free(L->keys2);
     free(L->res);
     free(L->grp);
 }
@@ -791,7 +961,7 @@ static void line_ws_free(line_ws *L)
 static size_t line_ws_bytes(const line_ws *L)
 {
     return sizeof *L + occ_tree_bytes(&L->tree) +
-           (size_t)L->cap_pt * (sizeof(occ_pt) + sizeof(pt_key) + sizeof(occ_res) + sizeof(occ_grp));
+           (size_t)L->cap_pt * (sizeof(occ_pt) + 2 * sizeof(pt_key) + sizeof(occ_res) + sizeof(occ_grp));
 }
 
 static void take_counts(thread_ws *w, occ_counts *c)

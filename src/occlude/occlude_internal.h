@@ -36,14 +36,14 @@ static inline double occ_project(double px, double pz, double qx, double qz)
 
 /* sp_mask_shadow (the geometry of occlude.c's opening comment), inline so
  * that the all-pairs loop and the fast path run the same operations in the
- * same order and get the same bits. */
-static inline int occ_shadow(double px, double pz, const sp_mask *m, double h_lo,
-                             double h_hi, double eps, double *s0, double *s1)
+ * same order and get the same bits.  len: the mask's length, exactly as
+ * occ_shadow computes it (the fast path keeps it per mask). */
+static inline int occ_shadow_len(double px, double pz, const sp_mask *m, double len,
+                                 double h_lo, double h_hi, double eps, double *s0, double *s1)
 {
     double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
     if (az <= pz && bz <= pz)
         return 0; /* case 1 first: the cheapest rejection */
-    double len = sqrt((bx - ax) * (bx - ax) + (bz - az) * (bz - az));
     if (!(len > eps))
         return 0; /* degenerate */
     if (fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)
@@ -91,6 +91,21 @@ static inline int occ_shadow(double px, double pz, const sp_mask *m, double h_lo
     return 1;
 }
 
+/* The length of a mask as occ_shadow uses it. */
+static inline double occ_mask_len(const sp_mask *m)
+{
+    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
+    return sqrt((bx - ax) * (bx - ax) + (bz - az) * (bz - az));
+}
+
+static inline int occ_shadow(double px, double pz, const sp_mask *m, double h_lo,
+                             double h_hi, double eps, double *s0, double *s1)
+{
+    if (m->z0 <= pz && m->z1 <= pz)
+        return 0;
+    return occ_shadow_len(px, pz, m, occ_mask_len(m), h_lo, h_hi, eps, s0, s1);
+}
+
 /* 1 when mask m belongs to one of e's own polygons (never occludes it). */
 static inline int occ_own_mask(const sp_emitter *e, const sp_mask *m)
 {
@@ -103,11 +118,37 @@ static inline int occ_own_mask(const sp_emitter *e, const sp_mask *m)
 sp_status occ_insert_input_gaps(const sp_emitter *e, double h0, double h1, double tol,
                                 sp_extent_list *occ, sp_extent_list *scratch);
 
-/* 1 when one extent of l holds [lo, hi] within tol (binary search). */
-int occ_covers(const sp_extent_list *l, double lo, double hi, double tol);
+/* The last extent of l starting at or before x (binary search); -1 if none. */
+static inline int occ_last_starting_by(const sp_extent_list *l, double x)
+{
+    int a = 0, b = l->count;
+    while (a < b) {
+        int mid = (a + b) / 2;
+        if (l->v[mid].start <= x)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    return a - 1;
+}
+
+/* 1 when one extent of l holds [lo, hi] within tol. */
+static inline int occ_covers(const sp_extent_list *l, double lo, double hi, double tol)
+{
+    int k = occ_last_starting_by(l, lo + tol);
+    return k >= 0 && l->v[k].end >= hi - tol;
+}
 
 /* 1 when one extent of l holds [lo, hi] exactly (lo <= hi). */
-int occ_contains(const sp_extent_list *l, double lo, double hi);
+static inline int occ_contains(const sp_extent_list *l, double lo, double hi)
+{
+    int k = occ_last_starting_by(l, lo);
+    return k >= 0 && l->v[k].end >= hi;
+}
+
+/* Grows line j of out to hold at least n emitters (one allocation instead
+ * of repeated doubling while the visible points are appended). */
+sp_status occ_reserve_line(sp_pointset *out, int j, int n);
 
 /* Counts of one line (summed into sp_occlude_stats after the run). */
 typedef struct occ_counts {

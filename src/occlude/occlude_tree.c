@@ -18,16 +18,19 @@
  *    masks in chain order.  Leaves hold one mask; n masks give 2n - 1 nodes.
  * Cost O(n log n) per scanplane, memory O(n).
  */
+#include "occlude/occlude_internal.h"
 #include "occlude/occlude_tree.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-typedef struct end_rec {
+/* A slot of the table of mask ends keyed by their exact (x, z). */
+typedef struct end_slot {
     double x, z;
-    int mask, end;
-} end_rec;
+    int count;        /* ends at this point; 0: empty slot */
+    int mask[2], end[2];
+} end_slot;
 
 typedef struct seq_rec {
     int mask, flip; /* flip: the chain runs from end 1 to end 0 of the mask */
@@ -40,7 +43,7 @@ typedef struct item {
 } item;
 
 typedef struct build_scratch {
-    end_rec *ends;
+    end_slot *ends; /* 4 cap slots */
     int *nb;      /* 2 per mask: neighbouring mask at end 0 / 1, or -1     */
     int *nbend;   /* the neighbour's end that meets it                      */
     char *kind;   /* 0 wild, 1 chain candidate, 2 other                     */
@@ -67,18 +70,21 @@ void occ_tree_free(occ_tree *t)
     if (!t)
         return;
     free(t->mask);
+    free(t->len);
     free(t->node);
     free(t->pp);
+    free(t->ppnext);
     scratch_free(t->scratch);
     memset(t, 0, sizeof *t);
 }
 
 size_t occ_tree_bytes(const occ_tree *t)
 {
-    size_t b = (size_t)t->cap_mask * sizeof(sp_mask) + (size_t)t->cap_node * sizeof(occ_node) +
-               (size_t)t->cap_pp * sizeof(occ_poly_pos);
+    size_t b = (size_t)t->cap_mask * sizeof(sp_mask) + (size_t)t->cap_len * sizeof(double) +
+               (size_t)t->cap_node * sizeof(occ_node) +
+               (size_t)t->cap_pp * sizeof(occ_poly_pos) + (size_t)t->cap_ppnext * sizeof(int);
     if (t->scratch)
-        b += (size_t)t->cap_scratch * (2 * sizeof(end_rec) + 4 * sizeof(int) + 1 +
+        b += (size_t)t->cap_scratch * (4 * sizeof(end_slot) + 4 * sizeof(int) + 1 +
                                        sizeof(seq_rec) + sizeof(item));
     return b;
 }
@@ -117,7 +123,7 @@ static sp_status reserve(occ_tree *t, int n)
                 return SP_ERR_NOMEM;
             c *= 2;
         }
-        end_rec *e = realloc(s->ends, 2 * (size_t)c * sizeof *e);
+        end_slot *e = realloc(s->ends, 4 * (size_t)c * sizeof *e);
         if (e)
             s->ends = e;
         int *nb = realloc(s->nb, 2 * (size_t)c * sizeof *nb);
@@ -141,17 +147,16 @@ static sp_status reserve(occ_tree *t, int n)
         t->cap_scratch = c;
     }
     if (grow((void **)&t->mask, &t->cap_mask, need, sizeof *t->mask) ||
+        grow((void **)&t->len, &t->cap_len, need, sizeof *t->len) ||
         grow((void **)&t->node, &t->cap_node, 2 * need, sizeof *t->node) ||
-        grow((void **)&t->pp, &t->cap_pp, need, sizeof *t->pp))
+        grow((void **)&t->pp, &t->cap_pp, 2 * need, sizeof *t->pp) ||
+        grow((void **)&t->ppnext, &t->cap_ppnext, need, sizeof *t->ppnext))
         return SP_ERR_NOMEM;
     return SP_OK;
 }
 
 /* The length as sp_mask_shadow computes it (same operations, same order). */
-static double mask_len(const sp_mask *m)
-{
-    return sqrt((m->x1 - m->x0) * (m->x1 - m->x0) + (m->z1 - m->z0) * (m->z1 - m->z0));
-}
+static double mask_len(const sp_mask *m) { return occ_mask_len(m); }
 
 static int wild(const sp_mask *m)
 {
@@ -160,43 +165,64 @@ static int wild(const sp_mask *m)
              fabs(m->z1) <= big);
 }
 
-static int cmp_end(const void *pa, const void *pb)
+static unsigned long long mix(unsigned long long h)
 {
-    const end_rec *a = pa, *b = pb;
-    if (a->x != b->x)
-        return a->x < b->x ? -1 : 1;
-    if (a->z != b->z)
-        return a->z < b->z ? -1 : 1;
-    if (a->mask != b->mask)
-        return a->mask < b->mask ? -1 : 1;
-    return a->end - b->end;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ULL;
+    return h ^ (h >> 33);
 }
 
-/* Links the ends of chain candidates that meet exactly two at a point. */
+static unsigned long long hash_xz(double x, double z)
+{
+    unsigned long long a, b;
+    x += 0.0, z += 0.0; /* -0 and +0 compare equal: hash them alike */
+    memcpy(&a, &x, sizeof a);
+    memcpy(&b, &z, sizeof b);
+    return mix(a ^ mix(b + 0x9e3779b97f4a7c15ULL));
+}
+
+/* Records end e of mask i at (x, z) in the table (size mask + 1). */
+static void put_end(end_slot *tab, unsigned long long size_mask, double x, double z, int i,
+                    int e)
+{
+    unsigned long long h = hash_xz(x, z) & size_mask;
+    while (tab[h].count > 0 && !(tab[h].x == x && tab[h].z == z))
+        h = (h + 1) & size_mask;
+    end_slot *sl = &tab[h];
+    if (sl->count == 0)
+        sl->x = x, sl->z = z;
+    if (sl->count < 2)
+        sl->mask[sl->count] = i, sl->end[sl->count] = e;
+    sl->count++;
+}
+
+/* Links the ends of chain candidates that meet exactly two at a point
+ * (a hash table keyed by the exact coordinates: O(n)). */
 static void link_ends(build_scratch *s, const sp_mask *m, int n)
 {
-    int ne = 0;
+    unsigned long long size = 1;
+    while (size < 4 * (unsigned long long)n)
+        size *= 2;
+    end_slot *tab = s->ends;
+    for (unsigned long long h = 0; h < size; h++)
+        tab[h].count = 0;
     for (int i = 0; i < n; i++) {
         s->nb[2 * i] = s->nb[2 * i + 1] = -1;
         if (s->kind[i] != 1)
             continue;
-        s->ends[ne++] = (end_rec){m[i].x0, m[i].z0, i, 0};
-        s->ends[ne++] = (end_rec){m[i].x1, m[i].z1, i, 1};
+        put_end(tab, size - 1, m[i].x0, m[i].z0, i, 0);
+        put_end(tab, size - 1, m[i].x1, m[i].z1, i, 1);
     }
-    if (ne > 1)
-        qsort(s->ends, (size_t)ne, sizeof *s->ends, cmp_end);
-    for (int a = 0; a < ne;) {
-        int b = a + 1;
-        while (b < ne && s->ends[b].x == s->ends[a].x && s->ends[b].z == s->ends[a].z)
-            b++;
-        if (b - a == 2 && s->ends[a].mask != s->ends[a + 1].mask) {
-            const end_rec *p = &s->ends[a], *q = &s->ends[a + 1];
-            s->nb[2 * p->mask + p->end] = q->mask;
-            s->nbend[2 * p->mask + p->end] = q->end;
-            s->nb[2 * q->mask + q->end] = p->mask;
-            s->nbend[2 * q->mask + q->end] = p->end;
-        }
-        a = b;
+    for (unsigned long long h = 0; h < size; h++) {
+        const end_slot *sl = &tab[h];
+        if (sl->count != 2 || sl->mask[0] == sl->mask[1])
+            continue;
+        s->nb[2 * sl->mask[0] + sl->end[0]] = sl->mask[1];
+        s->nbend[2 * sl->mask[0] + sl->end[0]] = sl->end[1];
+        s->nb[2 * sl->mask[1] + sl->end[1]] = sl->mask[0];
+        s->nbend[2 * sl->mask[1] + sl->end[1]] = sl->end[0];
     }
 }
 
@@ -359,12 +385,32 @@ static int build_items(occ_tree *t, const sp_mask *src, const build_scratch *s, 
     return new_inner(t, l, r, 0);
 }
 
-static int cmp_pp(const void *pa, const void *pb)
+static unsigned long long poly_slot(const occ_tree *t, int polygon)
 {
-    const occ_poly_pos *a = pa, *b = pb;
-    if (a->polygon != b->polygon)
-        return a->polygon < b->polygon ? -1 : 1;
-    return a->pos - b->pos;
+    unsigned long long h = mix((unsigned long long)polygon + 1) & (unsigned long long)(t->npp - 1);
+    while (t->pp[h].polygon >= 0 && t->pp[h].polygon != polygon)
+        h = (h + 1) & (unsigned long long)(t->npp - 1);
+    return h;
+}
+
+/* polygon -> its masks' positions, ascending (pushed front, last first). */
+static void index_polygons(occ_tree *t)
+{
+    t->npp = 1;
+    while (t->npp < 2 * t->nmask)
+        t->npp *= 2;
+    for (int h = 0; h < t->npp; h++)
+        t->pp[h].polygon = -1;
+    for (int p = t->nmask - 1; p >= 0; p--) {
+        int poly = t->mask[p].polygon;
+        t->ppnext[p] = -1;
+        if (poly < 0)
+            continue;
+        occ_poly_pos *sl = &t->pp[poly_slot(t, poly)];
+        t->ppnext[p] = sl->polygon == poly ? sl->pos : -1;
+        sl->polygon = poly;
+        sl->pos = p;
+    }
 }
 
 sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
@@ -395,27 +441,16 @@ sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
         if (s->kind[i] == 0)
             t->mask[t->nmask++] = masks[i];
     for (int p = 0; p < t->nmask; p++)
-        if (t->mask[p].polygon >= 0)
-            t->pp[t->npp++] = (occ_poly_pos){t->mask[p].polygon, p};
-    if (t->npp > 1)
-        qsort(t->pp, (size_t)t->npp, sizeof *t->pp, cmp_pp);
+        t->len[p] = mask_len(&t->mask[p]);
+    index_polygons(t);
     (void)nwild;
     return SP_OK;
 }
 
-int occ_tree_polygon(const occ_tree *t, int polygon, int *first)
+int occ_tree_polygon(const occ_tree *t, int polygon)
 {
-    int a = 0, b = t->npp;
-    while (a < b) {
-        int mid = (a + b) / 2;
-        if (t->pp[mid].polygon < polygon)
-            a = mid + 1;
-        else
-            b = mid;
-    }
-    int e = a;
-    while (e < t->npp && t->pp[e].polygon == polygon)
-        e++;
-    *first = a;
-    return e - a;
+    if (t->npp == 0 || polygon < 0)
+        return -1;
+    const occ_poly_pos *sl = &t->pp[poly_slot(t, polygon)];
+    return sl->polygon == polygon ? sl->pos : -1;
 }

@@ -32,7 +32,7 @@ typedef struct occ_node {
 } occ_node;
 
 typedef struct occ_poly_pos {
-    int polygon, pos; /* mask tree.mask[pos] belongs to polygon */
+    int polygon, pos; /* hash slot: polygon (-1: empty), its first mask */
 } occ_poly_pos;
 
 typedef struct occ_tree {
@@ -40,11 +40,14 @@ typedef struct occ_tree {
     int ntree;        /* mask[0 .. ntree-1] are in the tree                  */
     int nnode, root;  /* root -1 when the tree is empty                      */
     sp_mask *mask;    /* unmodified copies of the line's masks, tree order   */
+    double *len;      /* their lengths (occ_mask_len)                         */
     occ_node *node;
-    occ_poly_pos *pp; /* npp pairs sorted by (polygon, pos)                  */
+    occ_poly_pos *pp; /* open-addressing table polygon -> first position,
+                         npp slots (a power of two)                          */
+    int *ppnext;      /* next position of the same polygon, -1 at the end    */
     int npp;
     /* capacities and build scratch, reused from line to line */
-    int cap_mask, cap_node, cap_pp, cap_scratch;
+    int cap_mask, cap_len, cap_node, cap_pp, cap_ppnext, cap_scratch;
     void *scratch;
 } occ_tree;
 
@@ -58,7 +61,8 @@ void occ_tree_free(occ_tree *t);
 /* Bytes held by t (for the peak-memory figure). */
 size_t occ_tree_bytes(const occ_tree *t);
 
-/* Positions of polygon p's masks: pp[*first .. *first + return - 1]. */
-int occ_tree_polygon(const occ_tree *t, int polygon, int *first);
+/* The first position of polygon p's masks in mask[] (then ppnext[pos]
+ * until -1, ascending), or -1 when it has none in this scanplane. */
+int occ_tree_polygon(const occ_tree *t, int polygon);
 
 #endif
