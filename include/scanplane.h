@@ -341,6 +341,20 @@ typedef struct sp_amplitude {
                             line's arena (sp_pointset_add copies them)     */
 } sp_amplitude;
 
+/*
+ * The SP_AMP_KNOTS interpolant (docs/fringe.md "Knotted amplitudes"): the
+ * amplitude at fraction w of the contribution range (0 at x_lo, 1 at x_hi)
+ * of knots[0..nknots-1] -- a uniform cubic Hermite spline through the knots
+ * with central-difference slopes and one-sided second-order slopes at the
+ * ends (the straight line for 2 knots).  NaN for fewer than 2 knots.
+ */
+double sp_amp_knots_eval(const double *knots, int nknots, double w);
+/* Its error bound for knots sampled from a smooth amplitude f across a
+ * range of range_mm: D^3/12 max|f'''| + D^4/384 max|f''''| with D =
+ * range_mm / (nknots - 1) (derivatives per mm; docs/fringe.md). */
+double sp_amp_knots_error_bound(int nknots, double range_mm, double max_d3,
+                                double max_d4);
+
 /* What kind of source an emitter is. */
 typedef enum sp_emitter_kind {
     SP_EMIT_POINT = 0,   /* a point source at (x, z)                          */
@@ -468,6 +482,28 @@ sp_status sp_fringe_line(sp_context *ctx, const sp_display *d,
  */
 sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
                           const sp_pointset *ps, float *frame);
+
+/*
+ * The object field of one scanplane before interference, for other
+ * holography tools (docs/fringe.md "Object field"):
+ *     U(x_i) = sum_e a_e(x_i) g(r) exp(+i (k r + phi_e)),
+ * each emitter summed over the same samples as in sp_fringe_line (its
+ * contribution range intersected with its visible regions), but WITHOUT the
+ * reference's factor exp(-i k x_i sin(theta)) that the fringe folds in: the
+ * bipolar fringe is 2 A_R Re(U(x_i) exp(-i k x_i sin(theta))).  re[i] and
+ * im[i] for i < d->samples.  Thread-safe on separate outputs.
+ */
+sp_status sp_fringe_field_line(sp_context *ctx, const sp_display *d,
+                               const sp_line *line, sp_backend backend, double *re,
+                               double *im);
+
+/*
+ * All scanplanes: field[2 (j samples + i)] = Re U, field[2 (j samples + i) + 1]
+ * = Im U (the complex64 layout; row 0 = top scanplane), in parallel over
+ * lines with ctx->threads threads and ctx->backend.  ps as sp_fringe_frame.
+ */
+sp_status sp_fringe_field_frame(sp_context *ctx, const sp_display *d,
+                                const sp_pointset *ps, float *field);
 
 SP_END_DECLS
 

@@ -168,6 +168,78 @@ TEST(horse_and_cat_stand_up)
     }
 }
 
+/* The examples that use these packages load, and every object of theirs
+ * lies wholly inside the imaged volume. */
+TEST(examples_inside_the_volume)
+{
+    if (!have_glmark) {
+        printf("  skip: %s missing (glmark2-data)\n", GLMARK);
+        return;
+    }
+    const char *names[] = {"horse_and_cat.yaml", "bunny_points.yaml"};
+    for (int i = 0; i < 2; i++) {
+        char rel[256], path[1024];
+        snprintf(rel, sizeof rel, "examples/%s", names[i]);
+        sp_test_path(path, sizeof path, "SP_SOURCE_DIR", rel);
+        sp_scene sc;
+        if (sp_scene_load(&ctx, path, &sc) != SP_OK) {
+            CHECK_MSG(0, "%s: %s", names[i], ctx.error);
+            continue;
+        }
+        sp_volume v;
+        sp_volume_make(&sc.display, -HUGE_VAL, 0, -HUGE_VAL, HUGE_VAL, &v);
+        sp_object_report r[4];
+        CHECK(sc.nobjects <= 4 && sp_scene_report(&ctx, &sc, &sc.display, 0, &v, r) == SP_OK);
+        for (int o = 0; o < sc.nobjects && o < 4; o++)
+            CHECK_MSG(r[o].points > 0 && r[o].where[SP_VOL_INSIDE] == r[o].points,
+                      "%s: object %d: %zu of %zu inside", names[i], o, r[o].where[SP_VOL_INSIDE],
+                      r[o].points);
+        sp_scene_free(&sc);
+    }
+}
+
+/* assimp-testmodels' point clouds: as meshes they say what they are (not
+ * Assimp's "Validation failed: Mesh contains no faces"); as
+ * `representation: points` they load with their colours. */
+TEST(real_point_clouds)
+{
+    if (!have_assimp) {
+        printf("  skip: %s missing (assimp-testmodels)\n", ASSIMP);
+        return;
+    }
+    const char *files[] = {"PLY/points.ply", "OBJ/point_cloud.obj", "OBJ/testpoints.obj"};
+    const int counts[] = {4, 3, 8};
+    for (int i = 0; i < 3; i++) {
+        char text[512], want[64];
+        snprintf(text, sizeof text, "objects:\n  - model: %s/%s\n", ASSIMP, files[i]);
+        sp_test_write("real_pc.yaml", text);
+        sp_scene sc;
+        CHECK(sp_scene_load(&ctx, "real_pc.yaml", &sc) != SP_OK);
+        snprintf(want, sizeof want, "a point cloud (%d points, no faces)", counts[i]);
+        CHECK_MSG(strstr(ctx.error, want) && strstr(ctx.error, "representation: points") &&
+                      !strstr(ctx.error, "Validation"), "%s", ctx.error);
+        snprintf(text, sizeof text, "objects:\n  - model: %s/%s\n    representation: points\n",
+                 ASSIMP, files[i]);
+        sp_test_write("real_pc.yaml", text);
+        if (sp_scene_load(&ctx, "real_pc.yaml", &sc) != SP_OK) {
+            CHECK_MSG(0, "%s", ctx.error);
+            continue;
+        }
+        CHECK(sc.objects[0].model.nverts == counts[i]);
+        if (i == 0) { /* white, magenta, yellow, cyan: luminance sqrt'd */
+            const double *a = sc.objects[0].point_amp;
+            CHECK(a != NULL);
+            if (a) {
+                CHECK_NEAR(a[0], 1.0, 1e-12);
+                CHECK_NEAR(a[1], sqrt(0.2126 + 0.0722), 1e-12);
+                CHECK_NEAR(a[2], sqrt(0.2126 + 0.7152), 1e-12);
+                CHECK_NEAR(a[3], sqrt(0.7152 + 0.0722), 1e-12);
+            }
+        }
+        sp_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     sp_context_init(&ctx);
@@ -182,5 +254,7 @@ int main(void)
     RUN(one_model_in_four_formats);
     RUN(stl_shades_smoothly);
     RUN(horse_and_cat_stand_up);
+    RUN(examples_inside_the_volume);
+    RUN(real_point_clouds);
     return sp_test_summary();
 }
