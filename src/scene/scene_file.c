@@ -554,7 +554,7 @@ static sp_status parse_representation(const pctx *pc, struct fy_node *n,
 static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_object *o)
 {
     static const char *const keys[] = {"name", "model", "transform", "material",
-                                       "representation", "animate", "surface",
+                                       "representation", "animate", "surface", "facets",
                                        SP_OBJECT_MODEL_KEYS, NULL};
     sp_status s;
     snprintf(o->name, sizeof o->name, "object%d", index);
@@ -593,7 +593,7 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
             sp_warn(pc->ctx, "%s: object '%s': 'surface' applies to dense objects only; "
                              "ignored for this one", pc->path, o->name);
     }
-    return SP_OK;
+    return sp_scene_object_facets(pc->ctx, pc->path, n, o); /* facets: (facet_yaml.c) */
 }
 
 static sp_status parse_objects(const pctx *pc, struct fy_node *n, sp_scene *sc)
