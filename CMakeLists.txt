@@ -28,8 +28,9 @@ if(SP_SANITIZE)
 endif()
 option(SP_FUZZ "Build the libFuzzer harnesses (clang; instruments the whole library)" OFF)
 if(SP_FUZZ)
+  # -O1 after the build type's -O0: twice the executions, the same reports
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined -g)
+                      -fno-sanitize-recover=undefined -g -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # POSIX + XSI: rename, mkstemp, fileno, isatty, M_PI.

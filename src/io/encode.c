@@ -703,6 +703,21 @@ static sp_status read_raw_frame(sp_context *ctx, const char *path, const sp_disp
     return s;
 }
 
+/* A fringe is an intensity: finite everywhere (the fringe stage refuses to
+ * write anything else); a NaN in a .npy is damage, named by file. */
+static sp_status check_finite_frame(sp_context *ctx, const char *path, const float *v,
+                                    int rows, int cols)
+{
+    for (int j = 0; j < rows; j++)
+        for (int i = 0; i < cols; i++)
+            if (!isfinite(v[(size_t)j * cols + i]))
+                return sp_fail(ctx, SP_ERR_PARSE,
+                               "%s: sample %d of scanplane %d is not finite (%g): not a "
+                               "fringe (a fringe holds finite intensities)",
+                               path, i, j, (double)v[(size_t)j * cols + i]);
+    return SP_OK;
+}
+
 sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *rows,
                          int *cols, sp_display *d)
 {
@@ -729,6 +744,8 @@ sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *
         }
         if (!s)
             s = check_shape(ctx, path, d, *rows, *cols);
+        if (!s)
+            s = check_finite_frame(ctx, path, *frame, *rows, *cols);
     } else if (k == ENC_PNG) {
         s = read_png_frame(ctx, path, d, &fi, frame, rows, cols);
     } else {

@@ -77,7 +77,18 @@ static sp_status field_fail(hiro_reader *r, int k, int nreg, const char *fmt, co
 /* Quote a token for a message, shortened so messages stay readable. */
 static const char *quoted(const char *tok, char *buf, size_t n)
 {
-    snprintf(buf, n, "'%.40s%s'", tok, strlen(tok) > 40 ? "..." : "");
+    /* at most 40 bytes of the token; a byte outside printable ASCII is
+     * written \xHH, so that the message itself is clean text */
+    size_t o = 0, k = 0;
+    buf[o++] = '\'';
+    for (; tok[k] && k < 40 && o + 8 < n; k++) {
+        unsigned char c = (unsigned char)tok[k];
+        if (c >= 0x20 && c < 0x7f)
+            buf[o++] = (char)c;
+        else
+            o += (size_t)snprintf(buf + o, n - o, "\\x%02X", c);
+    }
+    snprintf(buf + o, n - o, "%s'", tok[k] ? "..." : "");
     return buf;
 }
 

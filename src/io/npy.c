@@ -247,7 +247,11 @@ static sp_status read_preamble(sp_context *ctx, FILE *f, const char *path, char 
                                size_t *dlen, long *data_at)
 {
     unsigned char pre[12];
-    if (fread(pre, 1, 8, f) != 8 || memcmp(pre, "\x93NUMPY", 6))
+    size_t got = fread(pre, 1, 8, f);
+    if (got == 0 && !ferror(f))
+        return sp_fail(ctx, SP_ERR_PARSE, "%s: the file is empty (0 bytes): not a .npy file",
+                       path);
+    if (got != 8 || memcmp(pre, "\x93NUMPY", 6))
         return sp_fail(ctx, SP_ERR_PARSE, "%s: not a .npy file (bad magic)", path);
     size_t hlen;
     long at;

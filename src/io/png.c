@@ -265,7 +265,8 @@ sp_status sp_png_read_gray(sp_context *ctx, const char *path, sp_png_image *im)
     fclose(f);
     if (bad) {
         sp_png_image_free(im);
-        return sp_fail(ctx, SP_ERR_PARSE, "%s: PNG read failed: %s", path, msg);
+        return sp_fail(ctx, SP_ERR_PARSE,
+                       "%s: PNG read failed: %s (the file is cut short or damaged)", path, msg);
     }
     return SP_OK;
 }

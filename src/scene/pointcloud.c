@@ -189,9 +189,26 @@ static sp_status add_point(sp_context *ctx, const char *path, cloud *c, const do
 /* XYZ                                                               */
 /* ---------------------------------------------------------------- */
 
+/* Text must not hold a NUL byte: the token readers would stop at it and
+ * read "1 0\0 5" as "1 0".  The error names the line. */
+static sp_status text_nul_check(sp_context *ctx, const char *path, const char *buf,
+                                size_t from, size_t len, long first_line)
+{
+    const char *nul = memchr(buf + from, '\0', len - from);
+    if (!nul)
+        return SP_OK;
+    long line = first_line;
+    for (const char *q = buf + from; q < nul; q++)
+        line += *q == '\n';
+    return sp_fail(ctx, SP_ERR_PARSE, "%s:%ld: NUL byte in a text file (not a text file?)",
+                   path, line);
+}
+
 static sp_status read_xyz(sp_context *ctx, const char *path, const char *buf, size_t len,
                           cloud *c)
 {
+    if (text_nul_check(ctx, path, buf, 0, len, 1))
+        return SP_ERR_PARSE;
     int columns = -1, line = 0;
     const char *p = buf, *end = buf + len;
     while (p < end) {
@@ -237,6 +254,8 @@ static sp_status read_xyz(sp_context *ctx, const char *path, const char *buf, si
 static sp_status read_obj(sp_context *ctx, const char *path, const char *buf, size_t len,
                           cloud *c)
 {
+    if (text_nul_check(ctx, path, buf, 0, len, 1))
+        return SP_ERR_PARSE;
     int line = 0, columns = -1;
     const char *p = buf, *end = buf + len;
     while (p < end) {
@@ -631,6 +650,8 @@ static sp_status read_ply(sp_context *ctx, const char *path, const char *buf, si
     sp_status s = ply_read_header(ctx, path, buf, len, &h);
     if (s)
         return s;
+    if (h.format == 0 && text_nul_check(ctx, path, buf, h.body, len, h.body_line))
+        return SP_ERR_PARSE;
     bin_reader br = {(const unsigned char *)buf, len, h.body, h.format == 2};
     txt_reader tr = {buf + h.body, buf + len, h.body_line, h.body_line, 0};
     *faces = 0;

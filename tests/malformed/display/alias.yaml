@@ -1,0 +1,3 @@
+display:
+  samples: &n 1024
+  scanplanes: *n

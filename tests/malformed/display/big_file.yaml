@@ -1,0 +1,3 @@
+display:
+  samples: 1024
+  # padding padding padding padding padding padding padding padding padding

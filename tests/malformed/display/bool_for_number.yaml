@@ -1,0 +1,2 @@
+display:
+  samples: true

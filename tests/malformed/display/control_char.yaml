@@ -1,0 +1,2 @@
+display:
+  samples: 1024

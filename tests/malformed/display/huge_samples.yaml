@@ -1,0 +1,2 @@
+display:
+  samples: 1000000000000

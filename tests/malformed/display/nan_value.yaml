@@ -1,0 +1,2 @@
+display:
+  pitch_mm: .nan

@@ -1,0 +1,2 @@
+display:
+  samples: -4

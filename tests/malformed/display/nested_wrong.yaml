@@ -1,0 +1,3 @@
+display:
+  samples:
+    value: 1024

@@ -1,0 +1,2 @@
+display:
+  name: í €

@@ -1,0 +1,1 @@
+display: {samples: 1024

@@ -1,0 +1,2 @@
+display:
+  samples: !!int 1024

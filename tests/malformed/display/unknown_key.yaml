@@ -1,0 +1,2 @@
+display:
+  sample: 1024

@@ -1,0 +1,2 @@
+display:
+  preset: mark3

@@ -1,0 +1,2 @@
+display:
+  wavelength_nm: 0

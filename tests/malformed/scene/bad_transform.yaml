@@ -1,0 +1,4 @@
+objects:
+  - model: {shape: cube, size: 8}
+    transform:
+      - spin: 30

@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/bad_utf8.gltf

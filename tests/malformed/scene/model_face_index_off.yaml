@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/face_index.off

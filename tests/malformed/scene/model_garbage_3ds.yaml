@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/garbage.3ds

@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/huge.off

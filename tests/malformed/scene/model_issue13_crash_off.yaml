@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/issue13_crash.off

@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/truncated_binary.ply

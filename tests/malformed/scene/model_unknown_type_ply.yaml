@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/unknown_type.ply

@@ -1,0 +1,3 @@
+objects:
+  - model: ../models/cloud_negative_intensity.xyz
+    representation: points

@@ -1,0 +1,3 @@
+objects:
+  - model: ../models/cloud_word.xyz
+    representation: points

@@ -1,0 +1,3 @@
+objects:
+  - model: /dev/zero
+    representation: points

@@ -1,0 +1,2 @@
+objects:
+  - model: {shape: cube, size: "8"}

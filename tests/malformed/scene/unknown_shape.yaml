@@ -1,0 +1,2 @@
+objects:
+  - model: {shape: cubee, size: 8}

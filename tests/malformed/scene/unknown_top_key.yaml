@@ -1,0 +1,2 @@
+objetcs:
+  - model: {shape: cube, size: 8}
