@@ -4,7 +4,10 @@
  * the library computes it; `scanplane facets` on every example facets file
  * (text and --json: exactly the four keys, sampled within 3 standard errors
  * of analytic, the seed's worked example's numbers); malformed facets files
- * give file:line:column errors with suggestions and exit status 1.
+ * give file:line:column errors with suggestions and exit status 1;
+ * `scanplane render` of a microfacet scene writes its facets (with their
+ * visible regions) into the frame's point file, and `scanplane fringe` on
+ * that file gives the frame back.
  */
 #include "harness.h"
 #include "scanplane.h"
@@ -49,6 +52,73 @@ TEST(cli_fringe_renders_hand_written_facets)
     sp_pointset_free(&ps);
 }
 
+/* The float32 samples of a .npy written by scanplane (n of them); NULL on
+ * any mismatch.  Caller frees. */
+static float *read_npy_floats(const char *path, size_t n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    unsigned char head[10];
+    float *v = NULL;
+    if (fread(head, 1, 10, f) == 10 && !fseek(f, 10 + (head[8] | head[9] << 8), SEEK_SET) &&
+        (v = malloc(n * sizeof *v)) && fread(v, sizeof *v, n, f) != n) {
+        free(v);
+        v = NULL;
+    }
+    fclose(f);
+    return v;
+}
+
+TEST(cli_render_writes_microfacets_into_the_point_file)
+{
+    sp_test_write("cli_mf_scene.yaml",
+                  "display: {scanplanes: 3, samples: 8192, nyquist: single_sideband,\n"
+                  "          reference_angle_deg: -9.1}\n"
+                  "lights:\n  - directional: {direction: [0.1, 0.2, 1], intensity: 1}\n"
+                  "objects:\n"
+                  "  - model: {shape: plate, size: [2, 1.2]}\n"
+                  "    transform: [{rotate: {axis: y, deg: 20}}, {translate: [0, 0, -20]}]\n"
+                  "    representation: microfacet\n"
+                  "    facets: {length: {uniform: [2, 12]}, angle: {gaussian_deg: 10}, seed: 3}\n"
+                  "  - model: {shape: plate, size: [1, 2]}\n"
+                  "    transform: [{translate: [0.3, 0, -15]}]\n");
+    CHECK(SP_TEST_RUN("render cli_mf_scene.yaml -o cli_mf_out --formats npy --no-preview "
+                      "--no-view --no-report -q", "cli_mf_render.log") == 0);
+    CHECK(SP_TEST_RUN("fringe cli_mf_out/frame_0000.hiro --display cli_mf_out/frame_0000.json "
+                      "-o cli_mf_rt.npy -q", "cli_mf_fringe.log") == 0);
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_pointset ps;
+    CHECK(sp_hiro_read(&ctx, "cli_mf_out/frame_0000.hiro", &ps) == SP_OK);
+    int facets = 0, cut = 0, points = 0;
+    for (int j = 0; j < ps.nlines; j++)
+        for (int i = 0; i < ps.lines[j].count; i++) {
+            const sp_emitter *e = &ps.lines[j].pts[i];
+            facets += e->kind == SP_EMIT_FACET;
+            points += e->kind == SP_EMIT_POINT;
+            /* occluded by the plate in front, or cut to their front */
+            cut += e->kind == SP_EMIT_FACET && e->nregions >= 1 &&
+                   (e->nregions > 1 || e->regions[0].start > -4.096 + 1e-9 ||
+                    e->regions[0].end < 4.096 - 1e-9);
+        }
+    CHECK(facets > 300 && points > 0 && cut > 0);
+    sp_pointset_free(&ps);
+    float *a = read_npy_floats("cli_mf_out/frame_0000.npy", 3 * 8192);
+    float *b = read_npy_floats("cli_mf_rt.npy", 3 * 8192);
+    CHECK(a && b);
+    if (a && b) {
+        double worst = 0, peak = 0;
+        for (int i = 0; i < 3 * 8192; i++) {
+            worst = fmax(worst, fabs(a[i] - b[i]));
+            peak = fmax(peak, fabs(a[i]));
+        }
+        CHECK(peak > 0);
+        CHECK_MSG(worst <= 1e-5 * peak, "worst %.3g of peak %.3g", worst, peak);
+    }
+    free(a);
+    free(b);
+}
 
 /* The number after "KEY": {"FIELD": in a --json output; NAN if absent. */
 static double json_get(const char *text, const char *key, const char *field)
@@ -155,5 +225,6 @@ int main(void)
     RUN(cli_fringe_renders_hand_written_facets);
     RUN(facets_verb_on_every_example);
     RUN(facets_file_errors);
+    RUN(cli_render_writes_microfacets_into_the_point_file);
     return sp_test_summary();
 }
