@@ -2,7 +2,7 @@
 # Install the Debian packages Scanplane needs, only those missing.
 # Runs as root or through sudo; safe to run again.
 set -euo pipefail
-PKGS="build-essential cmake pkg-config libfyaml-dev libpng-dev libassimp-dev
+PKGS="build-essential cmake pkg-config libfyaml-dev libpng-dev zlib1g-dev libassimp-dev
       libfftw3-dev libgif-dev libcerf-dev glmark2-data assimp-testmodels python3
       python3-numpy python3-pytest groff-base chromium"
 missing=""

@@ -37,6 +37,13 @@ int sp_bench_kernels(sp_context *ctx, const sp_display *d, const sp_pointset *ps
  * its constant-amplitude rate. */
 int sp_bench_knots(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                    float *frame, int quick);
+/* Re-run the command with OMP_WAIT_POLICY=PASSIVE unless it is set (so
+ * that waiting threads do not count CPU time; cmd_bench_cores.c). */
+void sp_bench_passive_wait(void);
+/* The fringe and encoding stages with 1 and 2 threads: wall-clock ratio and
+ * the ratio two free cores would give (cmd_bench_cores.c). */
+int sp_bench_cores(sp_context *ctx, const sp_display *d, const sp_pointset *ps, float *frame,
+                   int quick);
 /* Both kernels per instruction-set build on nl lines. */
 void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                             int nl);

@@ -272,7 +272,8 @@ static int run_fringe_bench(sp_cli_common *c, const bench_opts *o)
                         t_fast_n, emax, emean, nref, threads};
     print_results(d, o, &res);
     if (sp_bench_kernels(&c->ctx, d, &ps, frame, (double)frame_updates, o->quick) ||
-        sp_bench_knots(&c->ctx, d, &ps, frame, o->quick))
+        sp_bench_knots(&c->ctx, d, &ps, frame, o->quick) ||
+        sp_bench_cores(&c->ctx, d, &ps, frame, o->quick))
         goto done;
     if (!o->quick)
         sp_bench_kernel_builds(&c->ctx, d, &ps, d->scanplanes < 8 ? d->scanplanes : 8);
@@ -296,6 +297,7 @@ int sp_cmd_bench(int argc, char **argv)
     int rc = parse_args(&c, &o, argc, argv);
     if (rc)
         return rc;
+    sp_bench_passive_wait(); /* per-thread CPU clocks must not count spinning */
     if (run_fringe_bench(&c, &o))
         return 1;
     fflush(stdout);

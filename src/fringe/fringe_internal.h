@@ -13,6 +13,8 @@
 
 #include "scanplane.h"
 
+#include <time.h>
+
 /* Display constants every backend needs, computed once per call. */
 typedef struct fr_setup {
     int samples;
@@ -127,6 +129,10 @@ typedef struct fr_peak {
     int lanes;
 } fr_peak;
 void fr_fast_peak(int isa, int quick, fr_peak *out);
+
+/* The CPU-time clocks of the OpenMP pool's threads 0..nt-1 (0: the caller),
+ * for the benchmark's per-thread timing; -1 when one cannot be had. */
+int fr_pool_clocks(int nt, clockid_t *ids);
 
 /* sp_fringe_line with the fast backend forced to build `isa` (for tests and
  * the benchmark); SP_ERR_UNSUPPORTED when this CPU does not run it. */

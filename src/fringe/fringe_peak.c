@@ -16,6 +16,8 @@
  */
 #include "fringe/fringe_fast_internal.h"
 
+#include <omp.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <time.h>
 
@@ -139,4 +141,14 @@ void fr_fast_peak(int isa, int quick, fr_peak *out)
     out->lanes = p->W;
     out->fma_lanes = best_rate(p->fma, n, (double)PK_CHAINS * p->W, 5, &sink);
     out->mixed_lanes = best_rate(p->mixed, n, 3.0 * p->K * p->W, 5, &sink);
+}
+
+int fr_pool_clocks(int nt, clockid_t *ids)
+{
+    int bad = 0;
+#pragma omp parallel num_threads(nt) reduction(| : bad)
+    {
+        bad |= pthread_getcpuclockid(pthread_self(), &ids[omp_get_thread_num()]) != 0;
+    }
+    return bad ? -1 : 0;
 }

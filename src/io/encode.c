@@ -21,6 +21,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -50,66 +51,101 @@ double sp_decode_level(unsigned level, double lo, double hi, unsigned maxv)
     return lo + (double)level / maxv * (hi - lo);
 }
 
-static void swap_f(float *a, float *b)
+/*
+ * Order statistics by radix selection on the floats' order-preserving
+ * 32-bit keys (exact, so the same values the quickselect of earlier
+ * versions returned, and the same whatever the thread count): a histogram
+ * of the top 16 bits of every key finds the bucket holding rank k, a
+ * second histogram of the low 16 bits inside it the key itself.  Each pass
+ * is split over the threads (a histogram each, summed).
+ */
+static uint32_t sort_key(float v)
 {
-    float t = *a;
-    *a = *b;
-    *b = t;
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return u & 0x80000000u ? ~u : u | 0x80000000u;
 }
 
-/* Quickselect: reorder v so that v[k] is the k-th smallest, smaller ones
- * before it, larger after (expected O(n), median-of-three pivots). */
-static void select_kth(float *v, size_t n, size_t k)
+static float key_value(uint32_t k)
 {
-    size_t lo = 0, hi = n - 1;
-    while (hi > lo) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (v[mid] < v[lo])
-            swap_f(&v[mid], &v[lo]);
-        if (v[hi] < v[lo])
-            swap_f(&v[hi], &v[lo]);
-        if (v[hi] < v[mid])
-            swap_f(&v[hi], &v[mid]);
-        float pivot = v[mid];
-        size_t i = lo, j = hi;
-        while (i <= j) {
-            while (v[i] < pivot)
-                i++;
-            while (v[j] > pivot)
-                j--;
-            if (i <= j) {
-                swap_f(&v[i], &v[j]);
-                i++;
-                if (j == 0)
-                    break;
-                j--;
-            }
+    uint32_t u = k & 0x80000000u ? k & 0x7fffffffu : ~k;
+    float v;
+    memcpy(&v, &u, sizeof v);
+    return v;
+}
+
+enum { RADIX = 1 << 16 };
+
+/* hist[b] += number of keys with (key >> shift) & 0xffff == b, among those
+ * whose top 16 bits equal `top` (shift 0) or all (shift 16). */
+static int histogram(const float *v, size_t n, int shift, uint32_t top, size_t *hist,
+                     int threads)
+{
+    int nomem = 0;
+    memset(hist, 0, RADIX * sizeof *hist);
+#pragma omp parallel num_threads(threads)
+    {
+        size_t *h = calloc(RADIX, sizeof *h);
+        if (!h) {
+#pragma omp atomic write
+            nomem = 1;
         }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            return;
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < n; i++) {
+            uint32_t k = sort_key(v[i]);
+            if (h && (shift || k >> 16 == top))
+                h[(k >> shift) & 0xffffu]++;
+        }
+#pragma omp critical
+        if (h)
+            for (int b = 0; b < RADIX; b++)
+                hist[b] += h[b];
+        free(h);
     }
+    return nomem ? -1 : 0;
 }
 
-/* The q-th percentile (0..100) of v (reordered), numpy "linear" rule. */
-static double percentile(float *v, size_t n, double q)
+/* The bucket holding rank *k (0-based) of hist; *k becomes the rank in it. */
+static uint32_t find_bucket(const size_t *hist, size_t *k)
+{
+    uint32_t b = 0;
+    while (b < RADIX - 1 && *k >= hist[b])
+        *k -= hist[b++];
+    return b;
+}
+
+/* The k-th smallest of v[0..n-1] (0-based, k < n). */
+static int kth(const float *v, size_t n, size_t k, size_t *hist, int threads, double *out)
+{
+    if (histogram(v, n, 16, 0, hist, threads))
+        return -1;
+    uint32_t top = find_bucket(hist, &k);
+    if (histogram(v, n, 0, top, hist, threads))
+        return -1;
+    uint32_t low = find_bucket(hist, &k);
+    *out = key_value(top << 16 | low);
+    return 0;
+}
+
+/* The q-th percentile (0..100) of v, numpy's "linear" rule. */
+static int percentile(const float *v, size_t n, double q, size_t *hist, int threads,
+                      double *out)
 {
     double pos = q / 100.0 * (double)(n - 1);
     size_t k = (size_t)floor(pos);
     if (k >= n - 1)
         k = n - 1;
-    select_kth(v, n, k);
-    double a = v[k], frac = pos - (double)k;
-    if (frac <= 0 || k + 1 >= n)
-        return a;
-    float b = v[k + 1];
-    for (size_t i = k + 2; i < n; i++) /* the next order statistic */
-        if (v[i] < b)
-            b = v[i];
-    return a + frac * ((double)b - a);
+    double a, b, frac = pos - (double)k;
+    if (kth(v, n, k, hist, threads, &a))
+        return -1;
+    if (frac <= 0 || k + 1 >= n) {
+        *out = a;
+        return 0;
+    }
+    if (kth(v, n, k + 1, hist, threads, &b))
+        return -1;
+    *out = a + frac * (b - a);
+    return 0;
 }
 
 sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
@@ -120,27 +156,56 @@ sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
     if (!(clip_percentile >= 0 && clip_percentile < 50))
         return sp_fail(ctx, SP_ERR_INVALID, "clip percentile must be in [0, 50), got %g",
                        clip_percentile);
-    double mn = frame[0], mx = frame[0];
+    int threads = sp_context_threads(ctx);
+    float mn = frame[0], mx = frame[0];
+    size_t bad = n; /* the first non-finite sample, n when none */
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : mn, bad) \
+    reduction(max : mx)
     for (size_t i = 0; i < n; i++) {
-        if (!isfinite(frame[i]))
-            return sp_fail(ctx, SP_ERR_RANGE, "encode: sample %zu of the frame is not finite",
-                           i);
-        mn = frame[i] < mn ? frame[i] : mn;
-        mx = frame[i] > mx ? frame[i] : mx;
+        float v = frame[i];
+        if (!isfinite(v))
+            bad = i < bad ? i : bad;
+        mn = v < mn ? v : mn;
+        mx = v > mx ? v : mx;
     }
+    if (bad < n)
+        return sp_fail(ctx, SP_ERR_RANGE, "encode: sample %zu of the frame is not finite", bad);
     if (clip_percentile == 0) {
         *lo = mn;
         *hi = mx;
         return SP_OK;
     }
-    float *copy = malloc(n * sizeof *copy);
-    if (!copy)
+    size_t *hist = malloc(RADIX * sizeof *hist);
+    int failed = !hist || percentile(frame, n, clip_percentile, hist, threads, lo) ||
+                 percentile(frame, n, 100.0 - clip_percentile, hist, threads, hi);
+    free(hist);
+    if (failed)
         return sp_fail(ctx, SP_ERR_NOMEM, "encode: out of memory for percentiles");
-    memcpy(copy, frame, n * sizeof *copy);
-    *lo = percentile(copy, n, clip_percentile);
-    *hi = percentile(copy, n, 100.0 - clip_percentile);
-    free(copy);
     return SP_OK;
+}
+
+/*
+ * The levels of every sample, as sp_encode_level (the same arithmetic, so
+ * the same levels), on the context's threads: out[i] for 8 bits, the
+ * big-endian pair out[2i], out[2i+1] for 16 (the PNG byte order).
+ */
+static void frame_levels(const float *frame, size_t n, double lo, double hi, int bits,
+                         int threads, unsigned char *out)
+{
+    const double maxv = bits == 16 ? 65535.0 : 255.0, span = hi - lo;
+    const int flat = !(hi > lo);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (size_t i = 0; i < n; i++) {
+        double t = flat ? 0.0 : (frame[i] - lo) / span;
+        t = t > 0 ? (t < 1 ? t : 1) : 0;
+        unsigned q = flat ? 0u : (unsigned)(maxv * t + 0.5); /* >= 0: truncation = floor */
+        if (bits == 16) {
+            out[2 * i] = (unsigned char)(q >> 8);
+            out[2 * i + 1] = (unsigned char)(q & 0xff);
+        } else {
+            out[i] = (unsigned char)q;
+        }
+    }
 }
 
 /* ---- paths ------------------------------------------------------------ */
@@ -192,23 +257,20 @@ static const char *enc_name(enc_kind k, int bits)
 static sp_status write_raw(sp_context *ctx, const char *path, const float *frame, size_t n,
                            double lo, double hi)
 {
+    unsigned char *levels = malloc(n);
+    if (!levels)
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    frame_levels(frame, n, lo, hi, 8, sp_context_threads(ctx), levels);
     sp_atomic_file a;
     sp_status s = sp_atomic_open(ctx, &a, path);
-    if (s)
-        return s;
-    unsigned char buf[8192];
-    int ok = 1;
-    for (size_t at = 0; ok && at < n; at += sizeof buf) {
-        size_t m = n - at < sizeof buf ? n - at : sizeof buf;
-        for (size_t i = 0; i < m; i++)
-            buf[i] = (unsigned char)sp_encode_level(frame[at + i], lo, hi, 255);
-        ok = fwrite(buf, 1, m, a.f) == m;
-    }
-    if (!ok) {
+    if (!s && fwrite(levels, 1, n, a.f) != n) {
         sp_atomic_close(ctx, &a, 0);
-        return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+        s = sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+    } else if (!s) {
+        s = sp_atomic_close(ctx, &a, 1);
     }
-    return sp_atomic_close(ctx, &a, 1);
+    free(levels);
+    return s;
 }
 
 /* The display as (key, value) text pairs, taken from its JSON form so the
@@ -252,14 +314,11 @@ static void display_pairs(const sp_display *d, kv_list *kv)
 static sp_status write_png(sp_context *ctx, const sp_display *d, const char *path,
                            const float *frame, size_t n, double lo, double hi, int bits)
 {
-    unsigned maxv = bits == 16 ? 65535u : 255u;
-    float *v = malloc(n * sizeof *v);
-    if (!v)
+    unsigned char *levels = malloc(n * (size_t)(bits / 8));
+    if (!levels)
         return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
-    /* Pass exact level / maxv so that the PNG writer's rounding lands on the
-     * same level as the raw mapping. */
-    for (size_t i = 0; i < n; i++)
-        v[i] = (float)((double)sp_encode_level(frame[i], lo, hi, maxv) / maxv);
+    int threads = sp_context_threads(ctx);
+    frame_levels(frame, n, lo, hi, bits, threads, levels);
     kv_list kv;
     display_pairs(d, &kv);
     enum { FIXED = 5 };
@@ -277,9 +336,9 @@ static sp_status write_png(sp_context *ctx, const sp_display *d, const char *pat
         keys[FIXED + i] = keybuf[i];
         vals[FIXED + i] = kv.values[i];
     }
-    sp_status s = sp_png_write_gray(ctx, path, v, d->scanplanes, d->samples, bits, keys, vals,
-                                    FIXED + kv.n);
-    free(v);
+    sp_status s = sp_png_write_levels(ctx, path, levels, d->scanplanes, d->samples, bits,
+                                      keys, vals, FIXED + kv.n, threads);
+    free(levels);
     return s;
 }
 

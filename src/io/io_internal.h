@@ -57,6 +57,14 @@ const char *sp_hiro_facet_problem(const sp_emitter *e, int strict);
 /* Append " facet X2 Z2 [tilt PSI]" for a facet; nothing for a point. */
 void sp_hiro_write_facet(FILE *f, const sp_emitter *e);
 
+/* A greyscale PNG from levels already quantised (png_par.c): rows x cols
+ * bytes (bits 8) or big-endian byte pairs (bits 16), row 0 at the top, with
+ * tEXt chunks keys[i] = values[i]; filtered and deflated on `threads`
+ * threads (the file does not depend on their number), atomically. */
+sp_status sp_png_write_levels(sp_context *ctx, const char *path, const unsigned char *levels,
+                              int rows, int cols, int bits, const char *const *keys,
+                              const char *const *values, int ntext, int threads);
+
 /* Knotted amplitudes in point files (hiro_knots.c).  Parse `knots N a0 ...`
  * starting at token `first` (1-based) into *e (SP_AMP_KNOTS, knots in
  * *scratch, grown as needed and owned by the caller, to be copied by
