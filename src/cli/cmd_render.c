@@ -63,6 +63,8 @@ static double mean_depth(const sp_pointset *ps)
     return n ? s / (double)n : 0.0;
 }
 
+/* The fringe files of one frame; with fr == NULL only the checks that
+ * writing them would make (run before any work). */
 static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float *fr,
                                const char *stem, const char *formats)
 {
@@ -83,7 +85,7 @@ static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float
         return SP_OK;
     sp_encode_opts eo;
     sp_encode_opts_default(&eo);
-    return sp_encode_write(ctx, d, fr, &eo, pp, n);
+    return fr ? sp_encode_write(ctx, d, fr, &eo, pp, n) : sp_encode_check(ctx, d, &eo, pp, n);
 }
 
 /* Time since *t0 into the report's stage (if any); *t0 moves on. */
@@ -121,7 +123,11 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     sp_occlude_stats st;
     memset(&st, 0, sizeof st);
     double t0 = sp_rr_now();
-    sp_status s = ra->rep ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
+    /* a frame's files appear together or not at all */
+    sp_status s = sp_commit_begin(ctx);
+    if (s)
+        return s;
+    s = ra->rep ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
     if (!s)
         s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
     else
@@ -155,6 +161,8 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     } else if (!s && ra->rep && ra->view) {
         sp_rr_no_views(ra->rep, "no visible points in this frame");
     }
+    sp_status c = sp_commit_end(ctx, s == SP_OK);
+    s = s ? s : c;
     if (!s)
         report_stats(ra, &st, d->scanplanes);
     if (!s && !ctx->quiet) {
@@ -271,6 +279,13 @@ int sp_cmd_render(int argc, char **argv)
         return sp_cli_error(ctx);
     }
     const sp_display *d = &c.display;
+    char stem0[4096], base0[4096];
+    snprintf(base0, sizeof base0, "%s/frame", ra.outdir);
+    sp_cli_frame_path(stem0, sizeof stem0, base0, f0);
+    if (write_fringes(ctx, d, NULL, stem0, ra.formats)) { /* outputs checked before work */
+        sp_scene_free(&sc);
+        return sp_cli_error(ctx);
+    }
     if (ra.view && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
         sp_warn(ctx, "render: the display uses nyquist: seed (both sidebands): the twin image "
                 "overlaps the virtual image in every view; the default display (preset mark1) "
