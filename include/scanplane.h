@@ -478,6 +478,7 @@ SP_END_DECLS
 #include "scanplane/occlude.h" /* scene -> emitters with visible regions     */
 #include "scanplane/view.h"    /* fringe -> simulated eye images             */
 #include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
+#include "scanplane/aniso.h"   /* anisotropic points: amplitude knots per view */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
 #include "scanplane/facet.h"   /* microfacets: facet field, distributions    */

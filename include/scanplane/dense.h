@@ -21,6 +21,7 @@
 #include "occlude.h"
 #include "scene.h"
 #include "shade.h"
+#include "aniso.h"
 
 SP_BEGIN_DECLS
 
@@ -36,6 +37,11 @@ typedef struct sp_dense_object {
                                    positions                                 */
     const sp_surface *surface;  /* `surface:` keys                           */
     const sp_material *material;
+    const sp_shading *shading;  /* its model: and profile: (NULL: phong)     */
+    int anisotropic;            /* 1: `representation: anisotropic`: the
+                                   amplitude follows the eye (aniso.h,
+                                   sp_aniso_emit) instead of being shaded
+                                   once for the view-zone centre            */
 } sp_dense_object;
 
 /* What the scene around it gives: lights, seed, the shading eye. */
@@ -67,6 +73,9 @@ sp_status sp_dense_plan_make(sp_context *ctx, const sp_display *d, const sp_dens
 void sp_dense_plan_free(sp_dense_plan *plan);
 /* Points the plan will give (all objects, before culling). */
 size_t sp_dense_plan_count(const sp_dense_plan *plan);
+/* What sp_dense_emit made of anisotropic object k (zeros before, or for a
+ * dense object). */
+sp_aniso_stats sp_dense_plan_aniso(const sp_dense_plan *plan, int k);
 
 /*
  * The emitters of object k of the plan (0 <= k < nobj), appended to line j

@@ -46,6 +46,27 @@ typedef struct sp_material {
                                           [0, 1]; not used by holograms */
 } sp_material;
 
+/* Most entries of a `table` model's angular profile (docs/anisotropic.md). */
+#define SP_PROFILE_MAX 1024
+
+/*
+ * Which shading model a material uses: the `model:` and `profile:` keys of
+ * its mapping (shade.h: sp_shade_model_for; docs/anisotropic.md).  Kept
+ * beside sp_material (whose coefficients every model uses) so that the
+ * coefficients stay a small value type.
+ */
+typedef struct sp_shading {
+    char model[24];                    /* by name: "phong" (eq. 2.1; "" is
+                                          phong too, the default),
+                                          "blinn_phong", "table"          */
+    int nprofile;                      /* table: entries of profile (>= 2) */
+    double profile[SP_PROFILE_MAX][2]; /* table: (angle between the viewing
+                                          and the mirror direction, deg,
+                                          strictly increasing in [0, 180];
+                                          relative specular factor >= 0),
+                                          interpolated linearly           */
+} sp_shading;
+
 /* Defaults: ambient 0.2, diffuse 0.7, specular 0.3, shininess 20, white. */
 void sp_material_default(sp_material *m);
 
@@ -53,7 +74,11 @@ typedef enum sp_representation {
     SP_REPR_WIREFRAME = 0, /* points from polygon edges (OccFilt)      */
     SP_REPR_DENSE,         /* shaded points packed along face segments
                               (docs/dense.md)                          */
-    SP_REPR_ANISOTROPIC,   /* later (issue 9); wireframe until then    */
+    SP_REPR_ANISOTROPIC,   /* dense points whose amplitude depends on
+                              the hologram position they are seen
+                              through: moving highlights (aniso.h,
+                              docs/anisotropic.md); wireframe until the
+                              fringe engine sums knotted amplitudes    */
     SP_REPR_MICROFACET,    /* later (issue 10); wireframe until then   */
     SP_REPR_POINTS         /* each vertex of the model a point source
                               (point clouds; docs/scene.md)            */
@@ -129,6 +154,7 @@ typedef struct sp_object {
     sp_xstep *anim;         /* per-frame increments, applied after the
                                placement, frame times each               */
     sp_material material;
+    sp_shading shading;     /* the material's `model:` (and `profile:`)  */
     sp_representation representation;
     sp_surface surface;     /* `surface:` keys (dense objects)           */
     /* What the scene file said about the model (docs/scene.md, "Models
@@ -187,7 +213,7 @@ void sp_scene_free(sp_scene *sc);
 sp_status sp_scene_object_mesh(sp_context *ctx, const sp_scene *sc, int obj,
                                int frame, sp_mesh *out);
 
-/* The number of dense points object `obj` gives at `frame` on display d,
+/* The number of dense (or anisotropic) points object `obj` gives at `frame` on display d,
  * estimated without slicing: density x the total length of its faces'
  * cross-sections with the scanplanes (exact for convex faces; the count
  * differs by the rounding of each contour's count to an integer).  0 for

@@ -55,11 +55,24 @@ typedef sp_shade_terms (*sp_shade_eval_fn)(const sp_shade_model *self, const sp_
                                            const sp_shade_lights *L, sp_vec3 p, sp_vec3 n,
                                            sp_vec3 v);
 
+/*
+ * The angular scale (radians) of a model's dependence on the view
+ * direction for material m: how far V must turn for the specular term to
+ * change appreciably (about one standard deviation of its lobe; for a
+ * tabulated profile the smallest step between its angles).  Anisotropic
+ * points (aniso.h) resolve it before they trust their knot spacing.  Must be
+ * > 0; a model without view dependence returns HUGE_VAL.
+ */
+typedef double (*sp_shade_scale_fn)(const sp_shade_model *self, const sp_material *m);
+
 struct sp_shade_model {
     const char *name;       /* as written in a scene file ("phong")         */
     sp_shade_eval_fn eval;
-    const void *params;     /* model-specific parameters (a table...), not
-                               owned; NULL for phong                        */
+    const void *params;     /* model-specific parameters, not owned: the
+                               material's sp_shading once bound
+                               (sp_shade_model_for; table reads its profile
+                               there), NULL for the bare models             */
+    sp_shade_scale_fn view_scale; /* NULL: 1 radian                         */
 };
 
 /*
@@ -71,12 +84,54 @@ struct sp_shade_model {
  */
 const sp_shade_model *sp_shade_phong(void);
 
-/* The model a material asks for (today always phong; issue 9 adds the
- * material's `model:` key, blinn_phong and table). */
+/*
+ * Blinn's variant ("blinn_phong"): the specular term uses the half vector
+ * H = (L + V) / |L + V| instead of the mirror direction,
+ *   I_l k_spec max(0, N.H)^n,
+ * otherwise as phong (ambient, diffuse, no light from behind).  Its lobe
+ * is wider than phong's for the same n (about phong's with n/4 near the
+ * mirror direction).  J. F. Blinn, "Models of light reflection for computer
+ * synthesized pictures", SIGGRAPH 1977.
+ */
+const sp_shade_model *sp_shade_blinn_phong(void);
+
+/*
+ * A tabulated lobe ("table"): the specular term is I_l k_spec P(alpha),
+ * alpha the angle (degrees) between V and the mirror direction R of L, P
+ * the profile of the sp_shading in the model's params (sp_shade_model_for
+ * binds it) interpolated linearly in alpha and held at its end values
+ * outside the tabulated angles; no light from behind.  A profile
+ * P(alpha) = cos(alpha)^n for alpha < 90, 0 beyond, reproduces phong (to
+ * the interpolation error of the table).  The unbound model returned here
+ * (params NULL) has no specular term.
+ */
+const sp_shade_model *sp_shade_table(void);
+
+/* phong: the model of a material's coefficients alone.  A scene object's
+ * model is sp_shade_model_for(its shading). */
 const sp_shade_model *sp_shade_model_of(const sp_material *m);
 
-/* A model by name, NULL when unknown. */
+/* A registered model by name, NULL when unknown ("phong", "blinn_phong",
+ * "table"; the table one unbound). */
 const sp_shade_model *sp_shade_model_find(const char *name);
+
+/* The registered models' names, NULL-terminated ("phong", "blinn_phong",
+ * "table"); a new model is one entry in src/shade/shade_models.c. */
+const char *const *sp_shade_model_names(void);
+
+/*
+ * The model a material's shading keys ask for (sh NULL or sh->model "":
+ * phong), bound to them: *out is the registered model with params = sh
+ * (which must outlive *out; NULL for phong without keys).  SP_ERR_INVALID naming the fault when it
+ * cannot be shaded: an unknown model (with the right spelling suggested),
+ * or a table whose profile has fewer than 2 or more than SP_PROFILE_MAX
+ * entries, angles not strictly increasing in [0, 180], or values that are
+ * negative or not finite.
+ */
+sp_status sp_shade_model_for(sp_context *ctx, const sp_shading *sh, sp_shade_model *out);
+
+/* The model's angular scale for m (its view_scale; 1 radian without). */
+double sp_shade_view_scale(const sp_shade_model *model, const sp_material *m);
 
 /* The intensity: the sum of the model's terms. */
 double sp_shade_intensity(const sp_shade_model *model, const sp_material *m,

@@ -28,7 +28,9 @@
  * the view (section 5.1.1; docs/dense.md).
  *
  * Shading and amplitude: shade.h, from the view-zone centre
- * (0, 0, viewer_distance_mm).  Culling and the plane limit: dense_cull.c.
+ * (0, 0, viewer_distance_mm); for anisotropic objects per hologram
+ * position instead (sp_aniso_emit, src/aniso/).  Culling and the plane
+ * limit: dense_cull.c.
  */
 #include "dense/dense_plan.h"
 
@@ -85,9 +87,10 @@ typedef struct emit_env {
     const sp_mask *v;              /* the scanplane's masks             */
     const sp_mask_edge *ve;        /* and their edges                   */
     const unsigned char *culled;   /* local polygon flags, or NULL      */
-    const sp_shade_model *model;
+    const sp_shade_model *model;   /* bound to the object's shading keys */
     double y, h0, h1;
     sp_vec3 eye;
+    sp_aniso_stats *aniso;         /* anisotropic objects: this line's     */
 } emit_env;
 
 /* A point on a contour: on one mask, or on the node between two. */
@@ -256,7 +259,18 @@ static double sample_amplitude(const emit_env *ee, const sample *s, double spaci
     return sp_shade_amplitude(I, sf->gamma, spacing);
 }
 
-/* One emitter from sample s; *added = 1 when it was emitted. */
+/* The emitters of an anisotropic object's point (docs/anisotropic.md). */
+static sp_status aniso_sample(const emit_env *ee, const sample *s, const sp_emitter *e,
+                              double spacing, sp_pointset *out, int j, int *added)
+{
+    const sp_surface *sf = ee->ob->surface;
+    sp_aniso_point a = {{s->x, ee->y, s->z}, s->normal,        ee->model, ee->ob->material,
+                        &ee->env->lights,    sf->gamma,        spacing};
+    return sp_aniso_emit(ee->d, &a, !sf->backface_cull, e, out, j, added, ee->aniso);
+}
+
+/* One emitter from sample s (two for an open anisotropic surface seen from
+ * both sides); *added = how many were emitted. */
 static sp_status emit_sample(const emit_env *ee, const sample *s, double phase, double spacing,
                              sp_pointset *out, int j, int *added)
 {
@@ -276,6 +290,8 @@ static sp_status emit_sample(const emit_env *ee, const sample *s, double phase, 
     e.nx = s->normal.x, e.ny = s->normal.y, e.nz = s->normal.z;
     e.nregions = nr;
     e.regions = nr > 0 ? r : NULL;
+    if (ee->ob->anisotropic)
+        return aniso_sample(ee, s, &e, spacing, out, j, added);
     *added = 1;
     return sp_pointset_add(out, j, &e);
 }
@@ -311,7 +327,7 @@ static sp_status emit_contour(const emit_env *ee, const dn_step *st, const dn_co
             locate(ee, st, ct, cum, t, &s);
         }
         double phase = sf->random_phase ? 2 * M_PI * key_uniform(key, SALT_PHASE) : 0.0;
-        int added;
+        int added = 0;
         sp_status e = emit_sample(ee, &s, phase, spacing, out, j, &added);
         if (e)
             return e;
@@ -339,6 +355,23 @@ static sp_status emit_line(const emit_env *base, const dn_line *l, int j, sp_poi
     return st;
 }
 
+/* Add one line's anisotropic statistics to the object's; 1 when its knots
+ * now exceed their budget. */
+static int aniso_merge(sp_aniso_stats *all, const sp_aniso_stats *st)
+{
+    int over;
+#pragma omp critical(sp_dense_aniso_merge)
+    {
+        all->points += st->points;
+        all->constant += st->constant;
+        all->knots += st->knots;
+        all->capped += st->capped;
+        all->worst = fmax(all->worst, st->worst);
+        over = (double)all->knots > SP_ANISO_MAX_OBJECT_KNOTS;
+    }
+    return over;
+}
+
 sp_status sp_dense_emit(sp_context *ctx, const sp_display *d, const sp_dense_plan *plan, int k,
                         const sp_dense_env *env, sp_pointset *exact, sp_pointset *plane,
                         size_t *emitted)
@@ -355,26 +388,52 @@ sp_status sp_dense_emit(sp_context *ctx, const sp_display *d, const sp_dense_pla
     emit_env ee;
     memset(&ee, 0, sizeof ee);
     ee.d = d, ee.ob = ob, ee.env = env, ee.culled = culled;
-    ee.model = sp_shade_model_of(ob->material);
+    sp_shade_model model; /* checked by sp_dense_plan_make */
+    if (sp_shade_model_for(ctx, ob->shading, &model)) {
+        free(culled);
+        return SP_ERR_INVALID;
+    }
+    ee.model = &model;
     ee.eye = (sp_vec3){0, 0, d->viewer_distance_mm};
     sp_display_extent(d, &ee.h0, &ee.h1);
-    int nl = plan->nlines, failed = 0;
+    int nl = plan->nlines;
+    sp_status failed = SP_OK;
     size_t total = 0;
-#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 20000)
+    sp_aniso_stats all;
+    memset(&all, 0, sizeof all);
+#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 20000 || (ob->anisotropic && plan->count[k] > 500))
     for (int j = 0; j < nl; j++) {
         emit_env line = ee;
+        sp_aniso_stats st;
+        memset(&st, 0, sizeof st);
         line.v = plan->masks->lines[j].v;
         line.ve = plan->masks->lines[j].edge;
+        line.aniso = &st;
         size_t n = 0;
-        if (emit_line(&line, &plan->lines[(size_t)k * nl + j], j, out, &n)) {
-#pragma omp atomic write
-            failed = 1;
-        }
+        sp_status s = emit_line(&line, &plan->lines[(size_t)k * nl + j], j, out, &n);
         total += n;
+        if (ob->anisotropic && aniso_merge(&all, &st) && !s)
+            s = SP_ERR_RANGE; /* the object's knots passed their budget */
+        if (s) {
+#pragma omp atomic write
+            failed = s;
+        }
     }
     free(culled);
+    plan->aniso[k] = all;
+    if (failed == SP_ERR_RANGE)
+        return sp_fail(ctx, SP_ERR_RANGE,
+                       "object '%s': its anisotropic points need more than %.0f amplitude knots "
+                       "in this frame (%.0f MiB; docs/anisotropic.md): lower density_per_mm or "
+                       "shininess",
+                       ob->name ? ob->name : "?", SP_ANISO_MAX_OBJECT_KNOTS,
+                       SP_ANISO_MAX_OBJECT_KNOTS * 8 / 1048576.0);
     if (failed)
         return sp_fail(ctx, SP_ERR_NOMEM, "dense surfaces: out of memory");
+    if (all.capped > 0)
+        sp_warn(ctx, "object '%s': %zu anisotropic points needed more than %d amplitude knots; "
+                     "their amplitude may differ from the shading by more than %g",
+                ob->name ? ob->name : "?", all.capped, SP_ANISO_MAX_KNOTS, SP_ANISO_TOLERANCE);
     if (emitted)
         *emitted += total;
     return SP_OK;

@@ -18,7 +18,9 @@ sp_dense_object sp_dense_object_of(const sp_scene *sc, int i, int poly_base,
                                    const sp_mesh *world)
 {
     const sp_object *o = &sc->objects[i];
-    sp_dense_object ob = {o->name, i, poly_base, world, &o->model, &o->surface, &o->material};
+    sp_dense_object ob = {o->name,      i,           poly_base, world,
+                          &o->model,    &o->surface, &o->material, &o->shading,
+                          o->representation == SP_REPR_ANISOTROPIC};
     return ob;
 }
 
@@ -38,7 +40,15 @@ void sp_dense_plan_free(sp_dense_plan *plan)
     free(plan->lines);
     free(plan->objs);
     free(plan->count);
+    free(plan->aniso);
     free(plan);
+}
+
+sp_aniso_stats sp_dense_plan_aniso(const sp_dense_plan *plan, int k)
+{
+    sp_aniso_stats none;
+    memset(&none, 0, sizeof none);
+    return plan && k >= 0 && k < plan->nobj ? plan->aniso[k] : none;
 }
 
 size_t sp_dense_plan_count(const sp_dense_plan *plan)
@@ -104,6 +114,13 @@ static sp_status check_objects(sp_context *ctx, const sp_dense_object *objs, int
             return sp_fail(ctx, SP_ERR_INVALID,
                            "object '%s': the world and model meshes do not match",
                            ob->name ? ob->name : "?");
+        sp_shade_model model;
+        if (!ob->material || sp_shade_model_for(ctx, ob->shading, &model)) {
+            char msg[SP_ERROR_MAX];
+            snprintf(msg, sizeof msg, "%s", ob->material ? ctx->error : "no material");
+            return sp_fail(ctx, SP_ERR_INVALID, "object '%s': %s", ob->name ? ob->name : "?",
+                           msg);
+        }
     }
     return SP_OK;
 }
@@ -140,11 +157,12 @@ sp_status sp_dense_plan_make(sp_context *ctx, const sp_display *d, const sp_dens
         plan->masks = masks;
         plan->objs = malloc((size_t)(nobj > 0 ? nobj : 1) * sizeof *plan->objs);
         plan->count = calloc((size_t)(nobj > 0 ? nobj : 1), sizeof *plan->count);
+        plan->aniso = calloc((size_t)(nobj > 0 ? nobj : 1), sizeof *plan->aniso);
         plan->lines = calloc((size_t)(nobj > 0 ? nobj : 1) * (size_t)(nl > 0 ? nl : 1),
                              sizeof *plan->lines);
     }
     *out = plan;
-    if (!plan || !plan->objs || !plan->count || !plan->lines)
+    if (!plan || !plan->objs || !plan->count || !plan->lines || !plan->aniso)
         return sp_fail(ctx, SP_ERR_NOMEM, "dense surfaces: out of memory");
     memcpy(plan->objs, objs, (size_t)nobj * sizeof *objs);
     int failed = 0;

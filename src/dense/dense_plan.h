@@ -12,6 +12,8 @@ struct sp_dense_plan {
     const sp_maskset *masks;   /* not owned: must outlive the plan        */
     dn_line *lines;            /* [k * nlines + j]: object k, scanplane j */
     size_t *count;             /* points of each object                   */
+    sp_aniso_stats *aniso;     /* anisotropic objects: what sp_dense_emit
+                                  made of each (written by it)            */
 };
 
 #endif

@@ -40,6 +40,7 @@ typedef struct {
     double slab_half;   /* scanplane slab: |y| <= slab_half is imaged */
     /* per polygon being drawn */
     const sp_material *mat;
+    sp_shade_model model; /* the object's shading model (shade.h)      */
     int obj, smooth;
     sp_vec3 flat_n;
 } raster;
@@ -86,19 +87,10 @@ static void shade(const raster *r, sp_vec3 p, sp_vec3 n, float out[3])
     sp_vec3 view = unit(sub(v3(0, 0, r->cam.eye_z), p));
     if (dot(n, view) < 0)
         n = mul(n, -1.0); /* two-sided: back faces are lit as seen */
-    double diffuse = 0, specular = 0;
-    for (int i = 0; i < sc->nlights; i++) {
-        const sp_light *l = &sc->lights[i];
-        sp_vec3 L = l->kind == SP_LIGHT_POINT ? unit(sub(l->v, p)) : l->v;
-        double ndl = dot(n, L);
-        if (ndl <= 0)
-            continue;
-        diffuse += l->intensity * m->diffuse * ndl;
-        double rv = dot(sub(mul(n, 2.0 * ndl), L), view);
-        if (rv > 0 && m->specular > 0)
-            specular += l->intensity * m->specular * pow(rv, m->shininess);
-    }
-    double body = m->ambient * sc->ambient + diffuse;
+    /* the object's model (eq. 2.1 for phong), as the hologram's points */
+    sp_shade_lights lights = sp_shade_lights_of(sc);
+    sp_shade_terms t = r->model.eval(&r->model, m, &lights, p, n, view);
+    double body = t.ambient + t.diffuse, specular = t.specular;
     int outside = fabs(p.y) > r->slab_half;
     for (int k = 0; k < 3; k++) {
         double c = body * m->color[k] + specular;
@@ -371,6 +363,8 @@ sp_status sp_preview_render(sp_context *ctx, const sp_scene *sc,
         s = sp_scene_object_mesh(ctx, sc, o, frame, &meshes[o]);
         warn_in_front(ctx, &sc->objects[o], &meshes[o], frame);
         r.mat = &sc->objects[o].material;
+        if (!s)
+            s = sp_shade_model_for(ctx, &sc->objects[o].shading, &r.model);
         r.obj = o;
         for (int p = 0; !s && p < meshes[o].npolys; p++)
             draw_polygon(&r, &meshes[o], p);

@@ -8,6 +8,7 @@
 #include "core/yaml.h"
 #include "scene/scene_file_internal.h"
 #include "scene/scene_internal.h"
+#include "scene/scene_material.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -512,7 +513,7 @@ static sp_status parse_steps(const pctx *pc, struct fy_node *n, const char *what
 static sp_status parse_material(const pctx *pc, struct fy_node *n, sp_material *m)
 {
     static const char *const keys[] = {"ambient", "diffuse", "specular", "shininess",
-                                       "color", NULL};
+                                       "color",   "model",   "profile",  NULL};
     sp_status s;
     if ((s = need_mapping(pc, n, "material")) || (s = check_keys(pc, n, "material", keys)))
         return s;
@@ -576,7 +577,9 @@ static sp_status parse_object(const pctx *pc, struct fy_node *n, int index, sp_o
         return s;
     if ((v = lookup(n, "animate")) && (s = parse_steps(pc, v, "animate", &o->anim, &o->nanim)))
         return s;
-    if ((v = lookup(n, "material")) && (s = parse_material(pc, v, &o->material)))
+    if ((v = lookup(n, "material")) &&
+        ((s = parse_material(pc, v, &o->material)) || /* model: and profile: */
+         (s = sp_material_parse_model(pc->ctx, pc->path, v, &o->shading))))
         return s;
     if ((v = lookup(n, "representation")) &&
         (s = parse_representation(pc, v, &o->representation)))

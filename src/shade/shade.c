@@ -74,24 +74,19 @@ static sp_shade_terms phong_eval(const sp_shade_model *self, const sp_material *
     return t;
 }
 
-static const sp_shade_model phong_model = {"phong", phong_eval, NULL};
+/* cos(alpha)^n ~ exp(-n alpha^2 / 2): a lobe of width 1/sqrt(n) */
+static double phong_scale(const sp_shade_model *self, const sp_material *m)
+{
+    (void)self;
+    return 1.0 / sqrt(m->shininess > 1 ? m->shininess : 1.0);
+}
+
+static const sp_shade_model phong_model = {"phong", phong_eval, NULL, phong_scale};
 
 const sp_shade_model *sp_shade_phong(void) { return &phong_model; }
 
-const sp_shade_model *sp_shade_model_of(const sp_material *m)
-{
-    (void)m;
-    return &phong_model;
-}
-
-const sp_shade_model *sp_shade_model_find(const char *name)
-{
-    static const sp_shade_model *const models[] = {&phong_model};
-    for (size_t i = 0; name && i < sizeof models / sizeof models[0]; i++)
-        if (!strcmp(name, models[i]->name))
-            return models[i];
-    return NULL;
-}
+/* sp_shade_model_of, sp_shade_model_find and the other models:
+ * shade_models.c */
 
 double sp_shade_intensity(const sp_shade_model *model, const sp_material *m,
                           const sp_shade_lights *L, sp_vec3 p, sp_vec3 n, sp_vec3 v)
