@@ -63,10 +63,9 @@ sp_vec3 sp_aniso_view_dir(const sp_aniso_point *a, double x);
 double sp_aniso_amplitude(const sp_aniso_point *a, double x);
 
 /*
- * The linear interpolant of n >= 2 knots evenly spaced over [x_lo, x_hi]
- * (knot 0 at x_lo, knot n-1 at x_hi), at x (held at the end values outside
- * the interval): the fringe engine's reading of SP_AMP_KNOTS
- * (docs/fringe.md).
+ * The fringe engine's interpolant of n >= 2 knots evenly spaced over
+ * [x_lo, x_hi] (knot 0 at x_lo, knot n-1 at x_hi), at x: the C1 cubic of
+ * docs/fringe.md, "Knotted amplitudes" (n == 1: knots[0]).
  */
 double sp_aniso_knot_value(const double *knots, int n, double x_lo, double x_hi, double x);
 
@@ -74,8 +73,8 @@ double sp_aniso_knot_value(const double *knots, int n, double x_lo, double x_hi,
 typedef struct sp_aniso_fit {
     int nknots;      /* knots written; 1: the amplitude is constant (knots[0]) */
     double peak;     /* largest amplitude seen (knots and check points)        */
-    double bound;    /* the error bound h^2/8 max|a''| (estimated), relative to
-                        peak                                                 */
+    double bound;    /* the interpolant's error bound (estimated derivatives),
+                        relative to peak                                     */
     double checked;  /* the largest error found at the interval midpoints,
                         relative to peak                                     */
     int capped;      /* 1: max_knots were not enough for the tolerance          */
@@ -84,13 +83,14 @@ typedef struct sp_aniso_fit {
 
 /*
  * Tabulate a's amplitude at knots evenly spaced over [x_lo, x_hi] (its
- * contribution range), choosing their number from the error bound of
- * linear interpolation, |a - interpolant| <= h^2/8 max|a''| (h the knot
- * spacing): start from a spacing of a quarter of the smallest feature the
- * model can make (|z0| x sp_shade_view_scale), estimate max|a''| from the
- * knots' second differences, refine until the bound is at most half of
- * tol x peak and the interpolant's error at every interval midpoint
- * (evaluated) is at most half of it too.  At most max_knots knots (>= 2,
+ * contribution range), choosing their number from the error bound of the
+ * engine's interpolant, |a - S| <= D^3/12 max|a'''| + D^4/384 max|a''''|
+ * (D the knot spacing): start from a spacing of a quarter of the smallest
+ * feature the model can make (|z0| x sp_shade_view_scale), estimate the
+ * derivatives from the knots' third and fourth differences, refine until
+ * each term is at most a quarter of tol x peak and the interpolant's error
+ * at every interval midpoint (evaluated) is at most half of it.
+ At most max_knots knots (>= 2,
  * <= SP_ANISO_MAX_KNOTS) are written to knots[].  A constant amplitude (no
  * specular light, or none that reaches any x) gives fit->nknots = 1.
  * SP_ERR_INVALID for a malformed call (no model, x_hi < x_lo, max_knots out

@@ -21,10 +21,11 @@ static sp_status parse_model_name(sp_context *ctx, const char *path, struct fy_n
     sp_status s = sp_yaml_text(ctx, path, n, "model", buf, sizeof buf);
     if (s)
         return s;
-    if (!sp_shade_model_find(buf) || strlen(buf) >= sizeof m->model)
+    size_t len = strlen(buf);
+    if (!sp_shade_model_find(buf) || len >= sizeof m->model)
         return sp_yaml_unknown_value(ctx, path, n, "shading model", buf,
                                      sp_shade_model_names());
-    snprintf(m->model, sizeof m->model, "%s", buf);
+    memcpy(m->model, buf, len + 1);
     return SP_OK;
 }
 

@@ -79,6 +79,15 @@ static void random_case(unsigned long long *s, int t, scene_case *c)
     c->L = (sp_shade_lights){0.5 * sp_test_rand(s), nl, c->lights};
     c->a.p = v3(30 * sp_test_rand(s) - 15, 20 * sp_test_rand(s) - 10, -2 - 78 * sp_test_rand(s));
     c->a.n = rand_normal(s);
+    if (t % 4 != 3) { /* light 0 mirrored into a view direction within +-15 degrees */
+        double phi = (30 * sp_test_rand(s) - 15) * M_PI / 180, tilt = 0.1 * sp_test_rand(s);
+        sp_vec3 v = unit(v3(sin(phi), tilt, cos(phi))), n = c->a.n;
+        double nv = n.x * v.x + n.y * v.y + n.z * v.z;
+        if (nv > 0.05) {
+            c->lights[0].kind = SP_LIGHT_DIRECTIONAL;
+            c->lights[0].v = v3(2 * nv * n.x - v.x, 2 * nv * n.y - v.y, 2 * nv * n.z - v.z);
+        }
+    }
     c->a.model = &c->model;
     c->a.material = &c->m;
     c->a.lights = &c->L;
@@ -113,7 +122,7 @@ static void knots_on(const char *preset, int cases, unsigned long long seed, dou
     sp_display_preset(&ctx, &d, preset);
     unsigned long long s = seed;
     static double knots[SP_ANISO_MAX_KNOTS];
-    double worst = 0, total = 0;
+    double worst = 0, total = 0, by_model[3] = {0, 0, 0};
     int capped = 0;
     for (int t = 0; t < cases; t++) {
         scene_case c;
@@ -131,9 +140,12 @@ static void knots_on(const char *preset, int cases, unsigned long long seed, dou
                   c.sh.model, c.m.shininess, c.a.p.z, err, fit.nknots);
         worst = fmax(worst, err);
         total += fit.nknots;
+        by_model[t % 3] += fit.nknots;
         capped += fit.capped;
     }
     CHECK(capped == 0);
+    printf("  %s: mean knots phong %.1f, blinn_phong %.1f, table %.1f\n", preset,
+           3 * by_model[0] / cases, 3 * by_model[1] / cases, 3 * by_model[2] / cases);
     *worst_out = worst;
     *mean_knots = total / cases;
 }
@@ -189,14 +201,27 @@ TEST(constant_and_interpolant)
     CHECK(sp_aniso_knots(&a, -4, 5, 1e-3, 64, knots, &fit) == SP_OK);
     CHECK(fit.nknots == 1);
     CHECK_NEAR(knots[0], sqrt(0.9), 1e-15);
-    /* the interpolant: knots at x_lo + k h, linear between, held outside */
-    const double k[4] = {1, 3, 2, 6};
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, 0), 1, 0);
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, 0.5), 2, 1e-15);
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, 2.25), 3, 1e-15);
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, 3), 6, 0);
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, -1), 1, 0);
-    CHECK_NEAR(sp_aniso_knot_value(k, 4, 0, 3, 7), 6, 0);
+    /* the interpolant (the engine's C1 cubic, docs/fringe.md): through the
+     * knots, exact for quadratics, a straight line for two knots, a
+     * continuous slope at the knots */
+    const double k[5] = {1, 3, 2, 6, 4};
+    for (int i = 0; i < 5; i++)
+        CHECK_NEAR(sp_aniso_knot_value(k, 5, 0, 2, 0.5 * i), k[i], 1e-14);
+    double q[7];
+    for (int i = 0; i < 7; i++) {
+        double x = -1 + 0.5 * i;
+        q[i] = 1 + 2 * x - 0.3 * x * x;
+    }
+    for (double x = -1; x <= 2; x += 0.0371)
+        CHECK_NEAR(sp_aniso_knot_value(q, 7, -1, 2, x), 1 + 2 * x - 0.3 * x * x, 1e-13);
+    const double two[2] = {1, 4};
+    CHECK_NEAR(sp_aniso_knot_value(two, 2, 0, 3, 1), 2, 1e-15);
+    for (int i = 1; i < 4; i++) {
+        double x = 0.5 * i, e = 1e-7;
+        double left = (sp_aniso_knot_value(k, 5, 0, 2, x) - sp_aniso_knot_value(k, 5, 0, 2, x - e)) / e;
+        double right = (sp_aniso_knot_value(k, 5, 0, 2, x + e) - sp_aniso_knot_value(k, 5, 0, 2, x)) / e;
+        CHECK_NEAR(left, right, 1e-5);
+    }
     /* malformed calls */
     CHECK(sp_aniso_knots(&a, 5, -4, 1e-3, 64, knots, &fit) == SP_ERR_INVALID);
     CHECK(sp_aniso_knots(&a, -4, 5, 1e-3, 1, knots, &fit) == SP_ERR_INVALID);
