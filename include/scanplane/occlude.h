@@ -219,8 +219,9 @@ sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
 /*
  * Frame `frame` of a scene -> visible emitters.  Each object gives emitters
  * by its representation: wireframe objects points on their edges (stages 1
- * and 2), dense ones shaded points on their faces (dense.h; anisotropic and
- * microfacet objects are wireframes until their stages exist).  Every
+ * and 2), dense ones shaded points on their faces (dense.h), anisotropic
+ * ones the same points with amplitudes that follow the eye (aniso.h;
+ * microfacet objects are wireframes until their stage exists).  Every
  * object's faces are masks (stages 3-4) that occlude every point of its
  * scanplane (stages 5-7), except points of `occlusion: plane` objects,
  * which keep their polygon-plane limit only.  Wireframe points use o->seed

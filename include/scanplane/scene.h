@@ -77,8 +77,7 @@ typedef enum sp_representation {
     SP_REPR_ANISOTROPIC,   /* dense points whose amplitude depends on
                               the hologram position they are seen
                               through: moving highlights (aniso.h,
-                              docs/anisotropic.md); wireframe until the
-                              fringe engine sums knotted amplitudes    */
+                              docs/anisotropic.md)                     */
     SP_REPR_MICROFACET,    /* later (issue 10); wireframe until then   */
     SP_REPR_POINTS         /* each vertex of the model a point source
                               (point clouds; docs/scene.md)            */

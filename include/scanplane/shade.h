@@ -7,7 +7,7 @@
  * pluggable interface: a model is a function evaluated for ONE point,
  * normal, material, light set and view direction, so that view-independent
  * shading (dense points: the view-zone centre) and view-dependent shading
- * (anisotropic points, issue 9: the direction from the point through each
+ * (anisotropic points, aniso.h: the direction from the point through each
  * hologram position) call the same code.  A new model needs only a new
  * sp_shade_model; nothing else changes.
  *

@@ -55,34 +55,13 @@ double sp_aniso_amplitude(const sp_aniso_point *a, double x)
     return sp_shade_amplitude(I, a->gamma, a->spacing_mm);
 }
 
-/*
- * The engine's interpolant (docs/fringe.md, "Knotted amplitudes"): the
- * uniform cubic Hermite spline through the knots with central-difference
- * slopes and one-sided second-order slopes at the ends, the straight line
- * for two knots.  Written out here as the engine defines it until its
- * sp_amp_knots_eval is on main; tests/aniso compares the two.
- */
-static double knot_slope(const double *a, int n, int k)
-{
-    if (n == 2)
-        return a[1] - a[0];
-    if (k == 0)
-        return 0.5 * (-3.0 * a[0] + 4.0 * a[1] - a[2]);
-    if (k == n - 1)
-        return 0.5 * (3.0 * a[n - 1] - 4.0 * a[n - 2] + a[n - 3]);
-    return 0.5 * (a[k + 1] - a[k - 1]);
-}
-
+/* The engine's interpolant (docs/fringe.md, "Knotted amplitudes"), at the
+ * fraction of the range where x lies. */
 double sp_aniso_knot_value(const double *knots, int n, double x_lo, double x_hi, double x)
 {
     if (n < 2 || !(x_hi > x_lo))
         return n >= 1 ? knots[0] : 0.0;
-    double t = (x - x_lo) / (x_hi - x_lo) * (n - 1);
-    int i = !(t >= 1.0) ? 0 : t >= n - 2 ? n - 2 : (int)t;
-    double m0 = knot_slope(knots, n, i), m1 = knot_slope(knots, n, i + 1);
-    double d = knots[i + 1] - knots[i], u = t - i;
-    double c2 = 3.0 * d - 2.0 * m0 - m1, c3 = -2.0 * d + m0 + m1;
-    return knots[i] + u * (m0 + u * (c2 + u * c3));
+    return sp_amp_knots_eval(knots, n, (x - x_lo) / (x_hi - x_lo));
 }
 
 /* ---------------------------------------------------------------- */

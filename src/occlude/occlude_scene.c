@@ -8,7 +8,9 @@
  *   wireframe   points on the polygon edges (stage 1, sp_slice_points);
  *   dense       shaded points packed along the face cross-sections
  *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
- *   anisotropic, microfacet: wireframes until their stages exist.
+ *   anisotropic the same points, with amplitudes that follow the eye
+ *               (knots, sp_aniso_emit, docs/anisotropic.md);
+ *   microfacet: wireframes until its stage exists.
  * Every object's faces occlude (stages 3-4, sp_slice_masks); the emitters
  * then go through stages 2 and 5-7 together, except those of dense objects
  * with `occlusion: plane`, which keep only their polygon-plane limit.
@@ -42,10 +44,10 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
     for (int i = 0; i < n; base += m[i].npolys, i++) {
         switch (sc->objects[i].representation) {
         case SP_REPR_DENSE:
+        case SP_REPR_ANISOTROPIC: /* dense points whose amplitude follows the eye */
             fp->dense[fp->ndense++] = sp_dense_object_of(sc, i, base, &m[i]);
             break;
         case SP_REPR_WIREFRAME:
-        case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
         case SP_REPR_MICROFACET:  /* issue 10: wireframe until then */
         default:
             fp->edges[i] = 1;

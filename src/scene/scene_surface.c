@@ -182,7 +182,8 @@ double sp_scene_dense_estimate(const sp_scene *sc, const sp_display *d, int obj,
 {
     const sp_object *o = &sc->objects[obj];
     const sp_mesh *m = &o->model;
-    if (o->representation != SP_REPR_DENSE || m->nverts <= 0)
+    if ((o->representation != SP_REPR_DENSE && o->representation != SP_REPR_ANISOTROPIC) ||
+        m->nverts <= 0)
         return 0.0;
     sp_vec3 *w = malloc((size_t)m->nverts * sizeof *w);
     if (!w)
@@ -223,7 +224,8 @@ sp_status sp_scene_check_dense_cap(sp_context *ctx, const sp_scene *sc,
 {
     double polys = 0;
     for (int i = 0; i < sc->nobjects; i++)
-        if (sc->objects[i].representation == SP_REPR_DENSE)
+        if (sc->objects[i].representation == SP_REPR_DENSE ||
+            sc->objects[i].representation == SP_REPR_ANISOTROPIC)
             polys += sc->objects[i].model.npolys;
     if (polys == 0)
         return SP_OK;
