@@ -102,6 +102,11 @@ typedef struct sp_occlude_stats {
     size_t groups;         /* fast path: point groups walked                  */
     size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
                               all threads (the output point set excluded)    */
+    size_t points_aniso;   /* of points_dense, the emitters of anisotropic
+                              objects (docs/anisotropic.md)                  */
+    size_t aniso_knotted;  /* of those, the ones with knots (the others have
+                              a constant amplitude: no highlight)            */
+    size_t aniso_knots;    /* amplitude knots they hold                      */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */

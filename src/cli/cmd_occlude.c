@@ -200,6 +200,10 @@ void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
     fprintf(f, "%zu points from edges, ", st->points_edges);
     if (st->points_dense)
         fprintf(f, "%zu dense, ", st->points_dense);
+    if (st->points_aniso) /* docs/anisotropic.md */
+        fprintf(f, "%zu anisotropic (%zu with %.1f amplitude knots each), ", st->points_aniso,
+                st->aniso_knotted,
+                st->aniso_knotted ? (double)st->aniso_knots / st->aniso_knotted : 0.0);
     fprintf(f, "%zu culled, %zu fully occluded, %zu written; "
                "%zu masks (%.1f per scanplane)",
             st->points_culled, st->points_dropped, st->points_out,

@@ -97,8 +97,13 @@ static sp_status dense_points(sp_context *ctx, const sp_scene *sc, const sp_disp
     sp_dense_plan *plan = NULL;
     sp_dense_env env = sp_dense_env_of(sc);
     sp_status st = sp_dense_plan_make(ctx, d, fp->dense, fp->ndense, ms, &plan);
-    for (int k = 0; k < fp->ndense && !st; k++)
+    for (int k = 0; k < fp->ndense && !st; k++) {
         st = sp_dense_emit(ctx, d, plan, k, &env, pts, plane, &stats->points_dense);
+        sp_aniso_stats as = sp_dense_plan_aniso(plan, k);
+        stats->points_aniso += as.points;
+        stats->aniso_knotted += as.points - as.constant;
+        stats->aniso_knots += as.knots;
+    }
     if (st == SP_ERR_RANGE || st == SP_ERR_INVALID) { /* say which scene */
         char msg[SP_ERROR_MAX];
         snprintf(msg, sizeof msg, "%s", ctx->error);
