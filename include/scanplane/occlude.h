@@ -107,6 +107,8 @@ typedef struct sp_occlude_stats {
     size_t aniso_knotted;  /* of those, the ones with knots (the others have
                               a constant amplitude: no highlight)            */
     size_t aniso_knots;    /* amplitude knots they hold                      */
+    size_t points_cloud;   /* vertices of points objects (representation:
+                              points) placed on a scanplane, before stage 2 */
 } sp_occlude_stats;
 
 /* An obstructor mask: the cross-section of one face with one scanplane. */
