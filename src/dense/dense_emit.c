@@ -360,7 +360,7 @@ static sp_status emit_line(const emit_env *base, const dn_line *l, int j, sp_poi
 static int aniso_merge(sp_aniso_stats *all, const sp_aniso_stats *st)
 {
     int over;
-#pragma omp critical(sp_dense_aniso_merge)
+#pragma omp critical
     {
         all->points += st->points;
         all->constant += st->constant;
