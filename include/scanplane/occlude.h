@@ -115,6 +115,11 @@ typedef struct sp_occlude_stats {
     size_t groups;         /* fast path: point groups walked                  */
     size_t scratch_bytes;  /* fast path: peak scratch memory of stages 5-7,
                               all threads (the output point set excluded)    */
+    size_t points_aniso;   /* of points_dense, the emitters of anisotropic
+                              objects (docs/anisotropic.md)                  */
+    size_t aniso_knotted;  /* of those, the ones with knots (the others have
+                              a constant amplitude: no highlight)            */
+    size_t aniso_knots;    /* amplitude knots they hold                      */
     size_t points_cloud;   /* vertices of points objects (representation:
                               points) placed on a scanplane, before stage 2 */
 } sp_occlude_stats;
@@ -234,8 +239,9 @@ sp_status sp_occlude_meshes(sp_context *ctx, const sp_display *d,
 /*
  * Frame `frame` of a scene -> visible emitters.  Each object gives emitters
  * by its representation: wireframe objects points on their edges (stages 1
- * and 2), dense ones shaded points on their faces (dense.h; anisotropic and
- * microfacet objects are wireframes until their stages exist).  Every
+ * and 2), dense ones shaded points on their faces (dense.h), anisotropic
+ * ones the same points with amplitudes that follow the eye (aniso.h;
+ * microfacet objects are wireframes until their stage exists).  Every
  * object's faces are masks (stages 3-4) that occlude every point of its
  * scanplane (stages 5-7), except points of `occlusion: plane` objects,
  * which keep their polygon-plane limit only.  Wireframe points use o->seed
