@@ -10,10 +10,11 @@
  *               (sp_dense_plan_make / sp_dense_emit, docs/dense.md);
  *   points      each vertex on its nearest scanplane (point clouds,
  *               sp_occlude_cloud_points, occlude_cloud.c); no masks;
+ *   anisotropic the same points as dense, with amplitudes that follow the
+ *               eye (knots, sp_aniso_emit, docs/anisotropic.md);
  *   microfacet  facets tiling the face cross-sections, lit by the lights
  *               (sp_microfacet_emit, occlude_facet.c, docs/facet.md), cut
- *               to their front after occlusion (sp_microfacet_front);
- *   anisotropic: a wireframe until its stage exists.
+ *               to their front after occlusion (sp_microfacet_front).
  * Every object's faces occlude (stages 3-4, sp_slice_masks); the emitters
  * then go through stages 2 and 5-7 together, except those of dense objects
  * with `occlusion: plane`, which keep only their polygon-plane limit.
@@ -50,6 +51,7 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
     for (int i = 0; i < n; base += m[i].npolys, i++) {
         switch (sc->objects[i].representation) {
         case SP_REPR_DENSE:
+        case SP_REPR_ANISOTROPIC: /* dense points whose amplitude follows the eye */
             fp->dense[fp->ndense++] = sp_dense_object_of(sc, i, base, &m[i]);
             break;
         case SP_REPR_MICROFACET: /* facets, no edge points */
@@ -58,7 +60,6 @@ static sp_status sort_objects(sp_context *ctx, const sp_scene *sc, const sp_mesh
         case SP_REPR_POINTS: /* its vertices, in occlude_frame; no polygons */
             break;
         case SP_REPR_WIREFRAME:
-        case SP_REPR_ANISOTROPIC: /* issue 9: wireframe until then */
         default:
             fp->edges[i] = 1;
             break;
@@ -107,8 +108,13 @@ static sp_status dense_points(sp_context *ctx, const sp_scene *sc, const sp_disp
     sp_dense_plan *plan = NULL;
     sp_dense_env env = sp_dense_env_of(sc);
     sp_status st = sp_dense_plan_make(ctx, d, fp->dense, fp->ndense, ms, &plan);
-    for (int k = 0; k < fp->ndense && !st; k++)
+    for (int k = 0; k < fp->ndense && !st; k++) {
         st = sp_dense_emit(ctx, d, plan, k, &env, pts, plane, &stats->points_dense);
+        sp_aniso_stats as = sp_dense_plan_aniso(plan, k);
+        stats->points_aniso += as.points;
+        stats->aniso_knotted += as.points - as.constant;
+        stats->aniso_knots += as.knots;
+    }
     if (st == SP_ERR_RANGE || st == SP_ERR_INVALID) { /* say which scene */
         char msg[SP_ERROR_MAX];
         snprintf(msg, sizeof msg, "%s", ctx->error);
