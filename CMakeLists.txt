@@ -135,6 +135,7 @@ add_library(Scanplane::scanplane_static ALIAS scanplane_static)
 file(GLOB CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(scanplane ${CLI_SRCS})
 target_link_libraries(scanplane PRIVATE scanplane_static)
+include(cmake/mpi.cmake)  # MPI for render and fringe, when found (docs/mpi.md)
 
 include(cmake/install.cmake)
 

@@ -517,5 +517,6 @@ SP_END_DECLS
 #include "scanplane/shade.h"   /* point, normal, material, lights -> intensity */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
+#include "scanplane/stream.h"  /* a frame band by band: rows of the fringe */
 
 #endif /* SCANPLANE_H */

@@ -4,7 +4,8 @@
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libfyaml-dev libpng-dev libassimp-dev
       libfftw3-dev libgif-dev libcerf-dev glmark2-data assimp-testmodels python3
-      python3-numpy python3-pytest groff-base chromium"
+      python3-numpy python3-pytest groff-base chromium
+      libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \

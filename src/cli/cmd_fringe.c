@@ -3,8 +3,11 @@
  * [--field FIELD.npy]`: a point file -> the hologram fringe of the display,
  * written in every format asked for, plus the sidecar <stem>.json; and/or
  * the object field before interference (complex64 .npy + its sidecar).
+ * Under mpirun each process computes a block of scanplanes; rank 0 gathers
+ * the rows and writes every file (docs/mpi.md).
  */
 #include "cli/cli.h"
+#include "cli/par/par.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -135,25 +138,72 @@ static int parse_args(fringe_args *a, int argc, char **argv)
     return -1;
 }
 
+/* " (N MPI processes)" after a file's name in a distributed run. */
+static const char *by_procs(void)
+{
+    static char buf[64];
+    if (sp_par_size() == 1)
+        return "";
+    snprintf(buf, sizeof buf, " (%d MPI processes)", sp_par_size());
+    return buf;
+}
+
+/*
+ * The rows of ps on d, `per` floats per sample (1: the fringe, 2: the
+ * field), computed by the processes in blocks of scanplanes (sp_par_share)
+ * and gathered on rank 0: *out is the whole frame there (malloc'd), NULL
+ * elsewhere.  0, or 1 on every process with the error in ctx.
+ */
+static int compute_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps, int per,
+                        float **out)
+{
+    int procs = sp_par_size(), me = sp_par_rank(), j0, j1;
+    size_t row = (size_t)per * (size_t)d->samples;
+    size_t *counts = calloc((size_t)procs, sizeof *counts);
+    for (int r = 0; counts && r < procs; r++) {
+        sp_par_share(d->scanplanes, r, procs, &j0, &j1);
+        counts[r] = (size_t)(j1 - j0) * row;
+    }
+    sp_par_share(d->scanplanes, me, procs, &j0, &j1);
+    /* rank 0 computes its block (the first) in place in the whole frame */
+    size_t n = sp_par_root() ? (size_t)d->scanplanes * row : (size_t)(j1 - j0) * row;
+    float *buf = counts ? malloc((n ? n : 1) * sizeof *buf) : NULL;
+    sp_status s = buf ? SP_OK : sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d %s",
+                                        d->scanplanes, d->samples, per == 2 ? "complex field"
+                                                                             : "frame");
+    if (!s && j1 > j0)
+        s = per == 2 ? sp_fringe_field_rows(ctx, d, ps, j0, j1 - j0, buf)
+                     : sp_fringe_rows(ctx, d, ps, j0, j1 - j0, buf);
+    if (sp_par_agree(ctx, s != SP_OK) ||
+        sp_par_agree(ctx, sp_par_gather_floats(ctx, buf, counts, buf) != SP_OK)) {
+        free(buf);
+        free(counts);
+        return 1;
+    }
+    free(counts);
+    if (!sp_par_root()) {
+        free(buf);
+        buf = NULL;
+    }
+    *out = buf;
+    return 0;
+}
+
 /* The object field of ps (lines that fit d) to path, complex64 + sidecar. */
 static int write_field(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                        const char *path)
 {
-    size_t count = 2 * (size_t)d->scanplanes * (size_t)d->samples;
-    float *field = malloc(count * sizeof *field);
-    if (!field) {
-        sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d complex field",
-                d->scanplanes, d->samples);
+    float *field = NULL;
+    if (compute_rows(ctx, d, ps, 2, &field))
         return sp_cli_error(ctx);
-    }
-    sp_status s = sp_fringe_field_frame(ctx, d, ps, field);
-    if (!s)
-        s = sp_field_write(ctx, d, field, ctx->backend, path);
+    if (!field) /* not rank 0 */
+        return 0;
+    sp_status s = sp_field_write(ctx, d, field, ctx->backend, path);
     free(field);
     if (s)
         return sp_cli_error(ctx);
     if (!ctx->quiet)
-        fprintf(stderr, "wrote %s (complex object field)\n", path);
+        fprintf(stderr, "wrote %s (complex object field)%s\n", path, by_procs());
     return 0;
 }
 
@@ -161,22 +211,18 @@ static int write_field(sp_context *ctx, const sp_display *d, const sp_pointset *
 static int write_fringe(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                         const sp_encode_opts *enc, const char *const *outputs, int n)
 {
-    size_t count = (size_t)d->scanplanes * (size_t)d->samples;
-    float *frame = malloc(count * sizeof *frame);
-    if (!frame) {
-        sp_fail(ctx, SP_ERR_NOMEM, "out of memory for a %d x %d frame", d->scanplanes,
-                d->samples);
+    float *frame = NULL;
+    if (compute_rows(ctx, d, ps, 1, &frame))
         return sp_cli_error(ctx);
-    }
-    sp_status s = sp_fringe_frame(ctx, d, ps, frame);
-    if (!s)
-        s = sp_encode_write(ctx, d, frame, enc, outputs, n);
+    if (!frame) /* not rank 0 */
+        return 0;
+    sp_status s = sp_encode_write(ctx, d, frame, enc, outputs, n);
     free(frame);
     if (s)
         return sp_cli_error(ctx);
     if (!ctx->quiet)
         for (int i = 0; i < n; i++)
-            fprintf(stderr, "wrote %s\n", outputs[i]);
+            fprintf(stderr, "wrote %s%s\n", outputs[i], by_procs());
     return 0;
 }
 
@@ -199,7 +245,7 @@ static int compute_and_write(sp_context *ctx, const sp_display *d, const char *n
     return field ? write_field(ctx, d, &view, field) : 0;
 }
 
-int sp_cmd_fringe(int argc, char **argv)
+static int fringe_main(int argc, char **argv)
 {
     fringe_args a;
     memset(&a, 0, sizeof a);
@@ -220,4 +266,13 @@ int sp_cmd_fringe(int argc, char **argv)
     sp_hiro_origin_free(&origin);
     sp_pointset_free(&ps);
     return r;
+}
+
+int sp_cmd_fringe(int argc, char **argv)
+{
+    sp_cli_common c0;
+    sp_cli_common_init(&c0);
+    if (sp_par_begin(&c0.ctx, &argc, &argv))
+        return sp_cli_error(&c0.ctx);
+    return sp_par_end(fringe_main(argc, argv));
 }

@@ -4,9 +4,13 @@
  * preview image and a numerically reconstructed view sweep (GIF).
  * With no scene it renders the built-in tumbling cubes (the README's first
  * command).  Argument parsing, file naming and progress only.
+ * Under mpirun the frames are dealt out to the processes (frame f0 + k to
+ * rank k mod N), each writes its frames' files, rank 0 the report
+ * (docs/mpi.md).
  */
 #include "cli/cli.h"
 #include "cli/cli_volume.h"
+#include "cli/par/par.h"
 #include "cli/render_report.h"
 #include "occlude/occlude_cli.h"
 
@@ -228,13 +232,14 @@ static sp_status start_report(sp_context *ctx, render_args *ra, const sp_display
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/index.html", ra->outdir);
-    remove(path);
+    if (sp_par_root())
+        remove(path);
     if (!ra->report)
         return SP_OK;
     return sp_rr_create(ctx, &ra->rep, ra->outdir, ra->scene, d, ra->view ? ra->view_count : 0);
 }
 
-int sp_cmd_render(int argc, char **argv)
+static int render_main(int argc, char **argv)
 {
     sp_cli_common c;
     sp_cli_common_init(&c);
@@ -276,38 +281,56 @@ int sp_cmd_render(int argc, char **argv)
                 "overlaps the virtual image in every view; the default display (preset mark1) "
                 "gives the image alone");
     float *fr = malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
-    if (!fr) {
+    if (!fr)
         sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a %d x %d frame", d->scanplanes,
                 d->samples);
-        sp_scene_free(&sc);
-        return sp_cli_error(ctx);
-    }
-    if (start_report(ctx, &ra, d)) {
+    /* every process is ready, or none goes on */
+    if (sp_par_agree(ctx, !fr || start_report(ctx, &ra, d))) {
+        sp_rr_free(ra.rep);
         free(fr);
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }
     ra.count = f1 - f0 + 1;
-    for (int f = f0; f <= f1 && !rc; f++) {
-        char label[64];
-        ra.nth = f - f0 + 1;
-        snprintf(label, sizeof label, "frame %d of %d", ra.nth, ra.count);
-        sp_cli_progress_label(label);
-        sp_progress(ctx, "render", (double)(f - f0) / (f1 - f0 + 1));
-        if (render_frame(ctx, &sc, d, &o, &ra, f, fr))
+    int procs = sp_par_size(), me = sp_par_rank();
+    /* round k: rank r renders frame f0 + k procs + r; after each round all
+     * know whether every frame so far succeeded */
+    for (int k = 0; k * procs < ra.count && !rc; k++) {
+        int f = f0 + k * procs + me, failed = 0;
+        if (f <= f1) {
+            char label[64];
+            ra.nth = f - f0 + 1;
+            snprintf(label, sizeof label, "frame %d of %d", ra.nth, ra.count);
+            sp_cli_progress_label(label);
+            sp_progress(ctx, "render", (double)(f - f0) / (f1 - f0 + 1));
+            failed = render_frame(ctx, &sc, d, &o, &ra, f, fr) != SP_OK;
+        }
+        if (sp_par_agree(ctx, failed))
             rc = sp_cli_error(ctx);
     }
     sp_cli_progress_label(NULL);
-    if (!rc && ra.rep && sp_rr_write(ctx, ra.rep))
+    if (!rc && ra.rep && sp_par_agree(ctx, sp_rr_gather(ctx, ra.rep) != SP_OK))
+        rc = sp_cli_error(ctx);
+    if (!rc && ra.rep && sp_par_root() && sp_rr_write(ctx, ra.rep))
         rc = sp_cli_error(ctx);
     sp_rr_free(ra.rep);
     if (!rc) {
         sp_progress(ctx, "render", 1.0);
         if (!ctx->quiet)
-            fprintf(stderr, "rendered frames %d..%d into %s%s\n", f0, f1, ra.outdir,
-                    ra.outdir[0] && ra.outdir[strlen(ra.outdir) - 1] == '/' ? "" : "/");
+            fprintf(stderr, "rendered frames %d..%d into %s%s%s\n", f0, f1, ra.outdir,
+                    ra.outdir[0] && ra.outdir[strlen(ra.outdir) - 1] == '/' ? "" : "/",
+                    procs > 1 ? " (frames shared by the MPI processes)" : "");
     }
     free(fr);
     sp_scene_free(&sc);
     return rc;
+}
+
+int sp_cmd_render(int argc, char **argv)
+{
+    sp_cli_common c0;
+    sp_cli_common_init(&c0);
+    if (sp_par_begin(&c0.ctx, &argc, &argv))
+        return sp_cli_error(&c0.ctx);
+    return sp_par_end(render_main(argc, argv));
 }

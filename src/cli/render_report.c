@@ -460,3 +460,171 @@ sp_status sp_rr_write(sp_context *ctx, const sp_render_report *r)
     fprintf(o, "<script>\n%s</script>\n</body></html>\n", SCRIPT);
     return sp_atomic_close(ctx, &a, 1);
 }
+
+/* ------------------------------------------------------------------ */
+/* Frames between processes (MPI: rank 0 writes every rank's frames)    */
+/* ------------------------------------------------------------------ */
+
+/* Native byte order and sizes: the processes of one run are one program
+ * on machines of one kind.  A string: its length + 1 (0: NULL), bytes. */
+static void put_str(FILE *o, const char *s)
+{
+    unsigned long long n = s ? strlen(s) + 1 : 0;
+    fwrite(&n, sizeof n, 1, o);
+    if (n > 1)
+        fwrite(s, 1, (size_t)n - 1, o);
+}
+
+static void put_frame(FILE *o, const rr_frame *f)
+{
+    fwrite(&f->frame, sizeof f->frame, 1, o);
+    put_str(o, f->stats);
+    put_str(o, f->preview);
+    put_str(o, f->centre);
+    put_str(o, f->gif);
+    put_str(o, f->no_views);
+    fwrite(f->t, sizeof f->t, 1, o);
+    fwrite(f->timed, sizeof f->timed, 1, o);
+    int ints[5] = {f->nviews, f->centre_index, f->twin, f->virtual_only, 0};
+    fwrite(ints, sizeof ints, 1, o);
+    double tone[2] = {f->white, f->gamma};
+    fwrite(tone, sizeof tone, 1, o);
+    for (int i = 0; i < f->nviews; i++) {
+        const rr_view *v = &f->views[i];
+        put_str(o, v->png);
+        double xyz[4] = {v->x, v->z, v->focus, v->pupil};
+        fwrite(xyz, sizeof xyz, 1, o);
+        fwrite(&v->twin, sizeof v->twin, 1, o);
+    }
+}
+
+sp_status sp_rr_pack(sp_context *ctx, const sp_render_report *r, char **buf, size_t *len)
+{
+    *buf = NULL;
+    *len = 0;
+    FILE *o = open_memstream(buf, len);
+    if (!o)
+        return sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory (report)");
+    fwrite(&r->n, sizeof r->n, 1, o);
+    for (int i = 0; i < r->n; i++)
+        put_frame(o, &r->f[i]);
+    if (fclose(o)) {
+        free(*buf);
+        *buf = NULL;
+        return sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory (report)");
+    }
+    return SP_OK;
+}
+
+/* A reader over packed bytes; every read checked against what is left. */
+typedef struct rr_reader {
+    const char *p, *end;
+    int bad;
+} rr_reader;
+
+static void take(rr_reader *rd, void *dst, size_t n)
+{
+    if (rd->bad || (size_t)(rd->end - rd->p) < n) {
+        rd->bad = 1;
+        memset(dst, 0, n);
+        return;
+    }
+    memcpy(dst, rd->p, n);
+    rd->p += n;
+}
+
+static char *take_str(rr_reader *rd)
+{
+    unsigned long long n = 0;
+    take(rd, &n, sizeof n);
+    if (rd->bad || n == 0)
+        return NULL;
+    if (n - 1 > (unsigned long long)(rd->end - rd->p)) {
+        rd->bad = 1;
+        return NULL;
+    }
+    char *s = malloc((size_t)n);
+    if (!s) {
+        rd->bad = 1;
+        return NULL;
+    }
+    memcpy(s, rd->p, (size_t)n - 1);
+    s[n - 1] = '\0';
+    rd->p += n - 1;
+    return s;
+}
+
+static void take_frame(rr_reader *rd, rr_frame *f)
+{
+    memset(f, 0, sizeof *f);
+    take(rd, &f->frame, sizeof f->frame);
+    f->stats = take_str(rd);
+    f->preview = take_str(rd);
+    f->centre = take_str(rd);
+    f->gif = take_str(rd);
+    f->no_views = take_str(rd);
+    take(rd, f->t, sizeof f->t);
+    take(rd, f->timed, sizeof f->timed);
+    int ints[5];
+    take(rd, ints, sizeof ints);
+    double tone[2];
+    take(rd, tone, sizeof tone);
+    f->centre_index = ints[1];
+    f->twin = ints[2];
+    f->virtual_only = ints[3];
+    f->white = tone[0];
+    f->gamma = tone[1];
+    if (rd->bad || ints[0] < 0 || ints[0] > 1000 || (ints[0] && (ints[1] < 0 || ints[1] >= ints[0]))) {
+        rd->bad = 1;
+        return;
+    }
+    f->views = ints[0] ? calloc((size_t)ints[0], sizeof *f->views) : NULL;
+    if (ints[0] && !f->views) {
+        rd->bad = 1;
+        return;
+    }
+    f->nviews = ints[0];
+    for (int i = 0; i < f->nviews; i++) {
+        rr_view *v = &f->views[i];
+        v->png = take_str(rd);
+        double xyz[4];
+        take(rd, xyz, sizeof xyz);
+        take(rd, &v->twin, sizeof v->twin);
+        v->x = xyz[0];
+        v->z = xyz[1];
+        v->focus = xyz[2];
+        v->pupil = xyz[3];
+        rd->bad |= !v->png;
+    }
+}
+
+static int by_frame(const void *a, const void *b)
+{
+    int fa = ((const rr_frame *)a)->frame, fb = ((const rr_frame *)b)->frame;
+    return (fa > fb) - (fa < fb);
+}
+
+sp_status sp_rr_merge(sp_context *ctx, sp_render_report *r, const char *buf, size_t len)
+{
+    rr_reader rd = {buf, buf + len, 0};
+    int n = 0;
+    take(&rd, &n, sizeof n);
+    for (int i = 0; !rd.bad && i < n; i++) {
+        rr_frame f;
+        take_frame(&rd, &f);
+        if (!rd.bad && sp_rr_frame(ctx, r, f.frame)) {
+            frame_free(&f);
+            return SP_ERR_NOMEM;
+        }
+        if (rd.bad) {
+            frame_free(&f);
+            break;
+        }
+        r->f[r->n - 1] = f;
+    }
+    if (rd.bad || rd.p != rd.end)
+        return sp_fail(ctx, SP_ERR_INTERNAL, "render report: the frames of another process "
+                       "came back damaged or out of memory");
+    qsort(r->f, (size_t)r->n, sizeof *r->f, by_frame);
+    return SP_OK;
+}

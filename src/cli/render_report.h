@@ -59,6 +59,15 @@ sp_status sp_rr_views(sp_context *ctx, sp_render_report *r, const sp_view_image 
 /* Write outdir/index.html (atomic). */
 sp_status sp_rr_write(sp_context *ctx, const sp_render_report *r);
 
+/* A distributed run (MPI, docs/mpi.md): the frames of r as bytes for
+ * another process (*buf malloc'd); the frames packed by another process
+ * added to r, which keeps its frames in frame order; and the collective
+ * step that brings every process's frames into rank 0's report
+ * (render_par.c). */
+sp_status sp_rr_pack(sp_context *ctx, const sp_render_report *r, char **buf, size_t *len);
+sp_status sp_rr_merge(sp_context *ctx, sp_render_report *r, const char *buf, size_t len);
+sp_status sp_rr_gather(sp_context *ctx, sp_render_report *r);
+
 /* The view stage of render (render_views.c): the sweep of `count` eyes
  * across the view zone focused at `focus`, written as
  *   view_NNNN.gif (animation), view_eyeKK_NNNN.png (+ .json) for each eye,

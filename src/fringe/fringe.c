@@ -487,8 +487,10 @@ sp_status fr_fringe_line_kernel(sp_context *ctx, const sp_display *d,
 /* The frame                                                            */
 /* ------------------------------------------------------------------ */
 
+/* Rows j0 .. j0 + nrows - 1 of the frame (the band; the whole frame is
+ * 0, d->scanplanes): their lines are checked, the others not read. */
 static sp_status check_frame(sp_context *ctx, const sp_display *d,
-                             const sp_pointset *ps, const float *frame)
+                             const sp_pointset *ps, int j0, int nrows, const float *frame)
 {
     sp_status st = sp_display_validate(ctx, d);
     if (st)
@@ -499,7 +501,10 @@ static sp_status check_frame(sp_context *ctx, const sp_display *d,
         return sp_fail(ctx, SP_ERR_INVALID,
                        "fringe: the point set has %d scanplanes but the display only %d "
                        "(scanplanes key)", ps->nlines, d->scanplanes);
-    for (int j = 0; j < ps->nlines; j++)
+    if (j0 < 0 || nrows < 1 || j0 > d->scanplanes - nrows)
+        return sp_fail(ctx, SP_ERR_INVALID, "fringe: rows %d..%d are not rows of the "
+                       "display's %d scanplanes", j0, j0 + nrows - 1, d->scanplanes);
+    for (int j = j0; j < ps->nlines && j < j0 + nrows; j++)
         if ((st = sp_fringe_check_line(ctx, d, &ps->lines[j], j)))
             return st;
     return SP_OK;
@@ -519,16 +524,18 @@ static void frame_row(const fr_setup *s, const sp_pointset *ps, int j,
     }
 }
 
+/* Rows j0 .. j0 + nrows - 1 into frame[(j - j0) samples + i]. */
 static sp_status frame_impl(sp_context *ctx, const sp_display *d,
-                            const sp_pointset *ps, int kernel, float *frame)
+                            const sp_pointset *ps, int kernel, int j0, int nrows,
+                            float *frame)
 {
-    sp_status st = check_frame(ctx, d, ps, frame);
+    sp_status st = check_frame(ctx, d, ps, j0, nrows, frame);
     if (st)
         return st;
     fr_setup s;
     fr_setup_init(&s, d);
     s.fast_kernel = kernel;
-    int rows = d->scanplanes, nthreads = sp_context_threads(ctx);
+    int rows = nrows, nthreads = sp_context_threads(ctx);
     if (nthreads > rows)
         nthreads = rows;
     sp_backend backend = ctx->backend;
@@ -545,7 +552,7 @@ static sp_status frame_impl(sp_context *ctx, const sp_display *d,
 #pragma omp for schedule(dynamic, 1)
         for (int j = 0; j < rows; j++) {
             if (ok)
-                frame_row(&s, ps, j, backend, &w, frame + (size_t)j * (size_t)d->samples);
+                frame_row(&s, ps, j0 + j, backend, &w, frame + (size_t)j * (size_t)d->samples);
             int now;
 #pragma omp atomic capture
             now = ++done;
@@ -561,7 +568,7 @@ static sp_status frame_impl(sp_context *ctx, const sp_display *d,
         const float *row = frame + (size_t)j * (size_t)d->samples;
         for (size_t i = 0; i < (size_t)d->samples; i++)
             if (!isfinite(row[i]))
-                return overflow_error(ctx, j, i, row[i]);
+                return overflow_error(ctx, j0 + j, i, row[i]);
     }
     sp_progress(ctx, "fringe", 1.0);
     return SP_OK;
@@ -570,11 +577,19 @@ static sp_status frame_impl(sp_context *ctx, const sp_display *d,
 sp_status sp_fringe_frame(sp_context *ctx, const sp_display *d,
                           const sp_pointset *ps, float *frame)
 {
-    return frame_impl(ctx, d, ps, FR_KERNEL_RECURRENCE, frame);
+    return frame_impl(ctx, d, ps, FR_KERNEL_RECURRENCE, 0, d ? d->scanplanes : 0, frame);
+}
+
+sp_status sp_fringe_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                         int j0, int nrows, float *rows)
+{
+    if (!d)
+        return sp_fail(ctx, SP_ERR_INVALID, "fringe: no display");
+    return frame_impl(ctx, d, ps, FR_KERNEL_RECURRENCE, j0, nrows, rows);
 }
 
 sp_status fr_fringe_frame_kernel(sp_context *ctx, const sp_display *d,
                                  const sp_pointset *ps, int kernel, float *frame)
 {
-    return frame_impl(ctx, d, ps, kernel, frame);
+    return frame_impl(ctx, d, ps, kernel, 0, d ? d->scanplanes : 0, frame);
 }

@@ -95,16 +95,32 @@ sp_status sp_fringe_field_line(sp_context *ctx, const sp_display *d, const sp_li
     return SP_OK;
 }
 
-sp_status sp_fringe_field_frame(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
-                                float *field)
+/* Rows j0 .. j0 + nrows - 1 of the field into field[2 ((j - j0) samples
+ * + i) + 0/1]; only their lines are checked (the whole frame: 0,
+ * d->scanplanes). */
+static sp_status field_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                            int j0, int nrows, float *field)
 {
-    sp_status st = check_inputs(ctx, d, ps, field);
+    sp_status st = sp_display_validate(ctx, d);
     if (st)
         return st;
+    if (j0 < 0 || nrows < 1 || j0 > d->scanplanes - nrows)
+        return sp_fail(ctx, SP_ERR_INVALID, "field: rows %d..%d are not rows of the "
+                       "display's %d scanplanes", j0, j0 + nrows - 1, d->scanplanes);
+    sp_pointset band = {0, NULL};
+    if (ps && ps->nlines > j0 && ps->lines) {
+        band.nlines = ps->nlines - j0 < nrows ? ps->nlines - j0 : nrows;
+        band.lines = ps->lines + j0;
+    }
+    if (!ps || ps->nlines > d->scanplanes)
+        return check_inputs(ctx, d, ps, field);
+    if ((st = check_inputs(ctx, d, &band, field)))
+        return st;
+    ps = &band; /* line j of the band is row j0 + j */
     fr_setup s;
     fr_setup_init(&s, d);
     s.full = 1;
-    int rows = d->scanplanes, nthreads = sp_context_threads(ctx), nomem = 0, done = 0;
+    int rows = nrows, nthreads = sp_context_threads(ctx), nomem = 0, done = 0;
     if (nthreads > rows)
         nthreads = rows;
     sp_backend backend = ctx->backend;
@@ -145,8 +161,24 @@ sp_status sp_fringe_field_frame(sp_context *ctx, const sp_display *d, const sp_p
         const float *row = field + 2 * (size_t)j * (size_t)d->samples;
         for (int i = 0; i < 2 * d->samples; i++)
             if (!isfinite(row[i]))
-                return not_finite(ctx, j, i / 2);
+                return not_finite(ctx, j0 + j, i / 2);
     }
     sp_progress(ctx, "field", 1.0);
     return SP_OK;
+}
+
+sp_status sp_fringe_field_frame(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                                float *field)
+{
+    if (!d)
+        return sp_fail(ctx, SP_ERR_INVALID, "field: no display");
+    return field_rows(ctx, d, ps, 0, d->scanplanes, field);
+}
+
+sp_status sp_fringe_field_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                               int j0, int nrows, float *field)
+{
+    if (!d)
+        return sp_fail(ctx, SP_ERR_INVALID, "field: no display");
+    return field_rows(ctx, d, ps, j0, nrows, field);
 }

@@ -1,0 +1,37 @@
+/*
+ * stream.h -- a frame band by band: the fringe of a band of consecutive
+ * scanplanes (rows j0 .. j0 + nrows - 1) instead of the whole frame, so that
+ * a frame can be computed in pieces: by several processes (`mpirun`,
+ * docs/mpi.md) or one band after another.  With occlusion by bands
+ * (sp_occlude_opts.scanplane_first / scanplane_count, occlude.h) the band
+ * needs the points of its own lines only.
+ *
+ * Every line is computed as in the whole frame, so the rows are those of
+ * the whole-frame calls, bit for bit, whatever the band and the thread
+ * count (tests/stream/test_stream_rows.c).
+ *
+ * Owner: engineer "mpi".  The library knows nothing of MPI: the
+ * distribution over processes is in the program (src/cli/par/).
+ */
+#ifndef SCANPLANE_STREAM_H
+#define SCANPLANE_STREAM_H
+
+#include "../scanplane.h"
+
+SP_BEGIN_DECLS
+
+/*
+ * Rows j0 .. j0 + nrows - 1 of sp_fringe_frame (the same values, bit for
+ * bit) into rows[(j - j0) * samples + i]; lines j >= ps->nlines are empty;
+ * lines outside the band are neither read nor checked.  Parallel over the
+ * band's lines with ctx->threads threads.  nrows >= 1 and the band within
+ * the display's scanplanes, else SP_ERR_INVALID.
+ */
+sp_status sp_fringe_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                         int j0, int nrows, float *rows);
+/* The same for sp_fringe_field_frame: 2 floats (Re, Im) per sample. */
+sp_status sp_fringe_field_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
+                               int j0, int nrows, float *field);
+
+SP_END_DECLS
+#endif

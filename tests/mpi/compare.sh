@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# compare.sh MPIRUN SCANPLANE -- `mpirun -np N scanplane render|fringe`
+# writes the files of the plain run, byte for byte, for N = 1, 2, 3
+# (oversubscribed on a 2-core machine), with 1 or 2 threads per rank:
+#   render  the built-in tumbling cubes, frames 0-4 (uneven over 2 and 3
+#           ranks), small display; every file, and index.html without its
+#           stage timings (wall-clock times differ from run to run);
+#   fringe  a frame's point file -> .npy .png .raw + sidecars and --field,
+#           16 scanplanes (uneven blocks), and 2 scanplanes on 3 ranks (a
+#           rank with no work).
+# It also checks that the ranks really shared the work (the run says so),
+# so that N copies of a one-process run cannot pass.  Registered by
+# cmake/mpi.cmake when MPI is found.
+set -euo pipefail
+mpirun=$1
+sp=$2
+work=${SP_BINARY_DIR:-.}/mpi_compare
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+# OpenMPI in a sandbox: run as root, more ranks than cores, shared memory
+# only, no remote launcher.
+export OMPI_MCA_plm_rsh_agent= OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
+export OMPI_MCA_rmaps_base_oversubscribe=1
+mpi() { "$mpirun" --allow-run-as-root --oversubscribe -np "$@"; }
+small="--set preset=mark1 --set scanplanes=16 --set samples=4096"
+fail=0
+
+# files of $1 and $2 identical (index.html without its timings)
+same_tree() {
+  local a=$1 b=$2 f n
+  n=$(ls "$a" | wc -l)
+  [ "$n" -gt 10 ] || { echo "FAIL: $a holds only $n files"; return 1; }
+  [ "$(ls "$a")" = "$(ls "$b")" ] || { echo "FAIL: $a and $b hold other files"; diff <(ls "$a") <(ls "$b") | head; return 1; }
+  for f in $(ls "$a"); do
+    if [ "$f" = index.html ]; then
+      cmp -s <(sed '/<section id="timings">/,/<\/section>/d' "$a/$f") \
+             <(sed '/<section id="timings">/,/<\/section>/d' "$b/$f") ||
+        { echo "FAIL: $b/$f differs from the plain run"; return 1; }
+    else
+      cmp "$a/$f" "$b/$f" || { echo "FAIL: $b/$f differs from the plain run"; return 1; }
+    fi
+  done
+}
+
+"$sp" render -o plain --frames 0-4 $small --threads 1 -q
+grep -q '<section id="timings">' plain/index.html || { echo "FAIL: no timings section"; exit 1; }
+for run in 1:2 2:1 3:2; do
+  np=${run%:*} th=${run#*:}
+  {
+    mpi $np "$sp" render -o r${np}t$th --frames 0-4 $small --threads $th 2>r${np}t$th.log ||
+      { echo "FAIL: render on $np ranks"; cat r${np}t$th.log; fail=1; continue; }
+    if [ $np -gt 1 ] && ! grep -q "shared by the MPI processes" r${np}t$th.log; then
+      echo "FAIL: render on $np ranks did not share the frames"; cat r${np}t$th.log; fail=1
+    fi
+    same_tree plain r${np}t$th || fail=1
+  }
+done
+
+pts=plain/frame_0002.hiro
+fringe_into() { # DIR SCANPLANES THREADS LAUNCH...
+  local dir=$1 lines=$2 th=$3
+  shift 3
+  mkdir -p "$dir"
+  "$@" fringe "$pts" -o "$dir/f.npy" -o "$dir/f.png" -o "$dir/f.raw" --field "$dir/u.npy" \
+    --set preset=mark1 --set scanplanes=$lines --set samples=4096 --threads $th 2>"$dir.log"
+}
+fringe_into fplain 16 1 "$sp"
+# the lines 0 and 1 of the frame, for a 2-scanplane display (a line starts
+# where the ordinals start again at 0)
+awk '/^0 / && ++starts == 3 {exit} {print}' plain/frame_0002.hiro >two_lines.hiro
+[ "$(grep -c '^0 ' two_lines.hiro)" = 2 ] || { echo "FAIL: no lines 0 and 1 in the point file"; exit 1; }
+pts=two_lines.hiro fringe_into fplain2 2 1 "$sp"
+for np in 1 2 3; do
+  fringe_into f$np 16 2 mpi $np "$sp" || { echo "FAIL: fringe on $np ranks"; cat f$np.log; fail=1; continue; }
+  if [ $np -gt 1 ] && ! grep -q "($np MPI processes)" f$np.log; then
+    echo "FAIL: fringe on $np ranks did not share the lines"; cat f$np.log; fail=1
+  fi
+  for f in f.npy f.png f.raw f.json u.npy u.json; do
+    cmp fplain/$f f$np/$f || { echo "FAIL: fringe on $np ranks: $f differs"; fail=1; }
+  done
+done
+pts=two_lines.hiro fringe_into fidle 2 1 mpi 3 "$sp" || { echo "FAIL: fringe, 2 lines on 3 ranks"; cat fidle.log; fail=1; }
+for f in f.npy f.png f.raw f.json u.npy u.json; do
+  cmp fplain2/$f fidle/$f || { echo "FAIL: 2 lines on 3 ranks: $f differs"; fail=1; }
+done
+[ $fail = 0 ] && echo "mpi/compare: 1, 2 and 3 ranks wrote the plain run's bytes"
+exit $fail
