@@ -75,6 +75,8 @@ int sp_cmd_occlude(int argc, char **argv)
         return sp_cli_usage(argv[0], "an output file is needed (-o POINTS.hiro)");
     sp_context *ctx = &c.ctx;
     sp_scene sc;
+    if (sp_output_check(ctx, out)) /* before any work */
+        return sp_cli_error(ctx);
     if (sp_occ_cli_load_scene(ctx, scene, &sc))
         return sp_cli_error(ctx);
     sp_occ_cli_scene_phases(&o, argc, argv, &sc);
@@ -210,6 +212,10 @@ void sp_occ_cli_print_stats(FILE *f, const sp_occlude_stats *st, int lines)
     fprintf(f, "%zu points from edges, ", st->points_edges);
     if (st->points_dense)
         fprintf(f, "%zu dense, ", st->points_dense);
+    if (st->points_aniso) /* docs/anisotropic.md */
+        fprintf(f, "%zu anisotropic (%zu with %.1f amplitude knots each), ", st->points_aniso,
+                st->aniso_knotted,
+                st->aniso_knotted ? (double)st->aniso_knots / st->aniso_knotted : 0.0);
     if (st->points_facets)
         fprintf(f, "%zu facets, ", st->points_facets);
     fprintf(f, "%zu culled, %zu fully occluded, %zu written; "

@@ -79,10 +79,13 @@ sp_status sp_field_write(sp_context *ctx, const sp_display *d, const float *fiel
     char side[4096];
     if (field_sidecar(path, side, sizeof side))
         return sp_fail(ctx, SP_ERR_INVALID, "%s: path too long", path);
-    sp_status s = sp_npy_write_c64(ctx, path, field, d->scanplanes, d->samples);
+    /* no field without its sidecar: one commit group (docs/robustness.md) */
+    sp_status s = sp_commit_begin(ctx);
+    if (s)
+        return s;
+    s = sp_npy_write_c64(ctx, path, field, d->scanplanes, d->samples);
     if (!s)
         s = write_sidecar(ctx, d, backend, path, side);
-    if (s)
-        remove(path); /* no field without its sidecar */
-    return s;
+    sp_status c = sp_commit_end(ctx, s == SP_OK);
+    return s ? s : c;
 }
