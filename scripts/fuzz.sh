@@ -23,6 +23,18 @@ build() {
   cmake --build "$B" -j "$(nproc 2>/dev/null || echo 2)" --target "$@" >/dev/null
 }
 
+# The malformed-input corpus (tests/malformed, docs/robustness.md) seeds the
+# readers that take its files as they are (the mesh harness wants a first
+# byte that picks the extension).
+extra_seeds() {
+  case $1 in
+    points) echo tests/malformed/points ;;
+    display) echo tests/malformed/display ;;
+    scene) echo tests/malformed/scene ;;
+    npy) echo tests/malformed/npy ;;
+  esac
+}
+
 # run TARGET SECONDS [flags...]; new inputs go to $CORPUS (default
 # $W/TARGET/corpus)
 run() {
@@ -34,7 +46,7 @@ run() {
   # guarded worker (a fork of the harness), which has limits of its own
   nice -n 10 "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 -rss_limit_mb=4096 \
     -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" -artifact_prefix="$W/$t/artifacts/" \
-    -print_final_stats=1 "$@" "$corpus" "fuzz/corpus/$t"
+    -print_final_stats=1 "$@" "$corpus" "fuzz/corpus/$t" $(extra_seeds "$t")
 }
 
 # Can clang-14 link a libFuzzer program here (clang-14 and libclang-rt-14-dev)?

@@ -268,6 +268,17 @@ static sp_status check_ply(sp_context *ctx, const char *path, FILE *f, const cha
     }
     uint64_t body = size - body_at, need = 0;
     for (int e = 0; !s && e < h->nelem; e++) {
+        /* elements without properties take no bytes, so no size can bound
+         * their count: Assimp 5.2.5 then spends minutes on 10^9 of them */
+        if (h->count[e] > 0 && h->min_bytes[e] == 0) {
+            char why[300];
+            snprintf(why, sizeof why,
+                     "the PLY header declares %llu '%s' elements but no property for them "
+                     "(a misspelt 'property' line?)",
+                     (unsigned long long)h->count[e], h->name[e]);
+            s = sp_fail(ctx, SP_ERR_PARSE, "%s: %s", path, why);
+            break;
+        }
         uint64_t m = h->count[e] * h->min_bytes[e]; /* < 2^32 * 2^15 */
         need += m;
         if (need > body + (h->ascii ? 1 : 0)) {

@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/no_properties.ply
