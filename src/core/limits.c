@@ -14,22 +14,25 @@ typedef struct {
     const char *key;
     size_t offset;
     double def;
+    double max; /* so that every conversion (to rlim_t, size_t, ms) is exact */
     const char *what;
 } limit_key;
 
 static const limit_key KEYS[] = {
-    {"model_cpu_s", offsetof(sp_limits, model_cpu_s), 30.0,
+    {"model_cpu_s", offsetof(sp_limits, model_cpu_s), 30.0, 1e6,
      "CPU seconds to import one model file"},
-    {"model_memory_mb", offsetof(sp_limits, model_memory_mb), 4096.0,
+    {"model_memory_mb", offsetof(sp_limits, model_memory_mb), 4096.0, 1e9,
      "MiB one model import may allocate"},
-    {"yaml_cpu_s", offsetof(sp_limits, yaml_cpu_s), 10.0,
+    {"yaml_cpu_s", offsetof(sp_limits, yaml_cpu_s), 10.0, 1e6,
      "CPU seconds to parse one YAML/JSON file"},
-    {"yaml_memory_mb", offsetof(sp_limits, yaml_memory_mb), 1024.0,
+    {"yaml_memory_mb", offsetof(sp_limits, yaml_memory_mb), 1024.0, 1e9,
      "MiB one YAML/JSON parse may allocate"},
-    {"yaml_file_mb", offsetof(sp_limits, yaml_file_mb), 64.0, "largest YAML/JSON file, MiB"},
-    {"point_line_mb", offsetof(sp_limits, point_line_mb), 64.0,
+    {"yaml_file_mb", offsetof(sp_limits, yaml_file_mb), 64.0, 1e6,
+     "largest YAML/JSON file, MiB"},
+    {"point_line_mb", offsetof(sp_limits, point_line_mb), 64.0, 1e6,
      "longest point-file line, MiB"},
-    {"point_count", offsetof(sp_limits, point_count), 2e7, "most points in one point file"},
+    {"point_count", offsetof(sp_limits, point_count), 2e7, 1e12,
+     "most points in one point file"},
 };
 #define NKEYS (sizeof KEYS / sizeof KEYS[0])
 
@@ -79,6 +82,9 @@ sp_status sp_limits_set(sp_context *ctx, sp_limits *l, const char *key, const ch
         if (end == value || *end || errno == ERANGE || !isfinite(v) || !(v > 0))
             return sp_fail(ctx, SP_ERR_INVALID, "limit %s (%s) must be a positive number, "
                            "not '%s'", key, KEYS[i].what, value);
+        if (v > KEYS[i].max)
+            return sp_fail(ctx, SP_ERR_INVALID, "limit %s (%s) must be at most %g, not '%s'",
+                           key, KEYS[i].what, KEYS[i].max, value);
         *(double *)((char *)l + KEYS[i].offset) = v;
         return SP_OK;
     }

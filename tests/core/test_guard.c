@@ -138,6 +138,26 @@ static void failures(sp_context *ctx)
     sp_guard_buf_free(&out);
 }
 
+/* Limits are checked where they are set: a value no conversion could hold
+ * (RLIMIT_CPU, the wall-clock poll, byte counts) is refused by name. */
+TEST(limit_values)
+{
+    sp_context c;
+    sp_context_init(&c);
+    c.quiet = 1;
+    CHECK(sp_limits_set(&c, &c.limits, "model_cpu_s", "120") == SP_OK);
+    CHECK(sp_limit(&c.limits, &c.limits.model_cpu_s) == 120);
+    CHECK(sp_limits_set(&c, &c.limits, "model_cpu_s", "1e30") == SP_ERR_INVALID);
+    CHECK_MSG(strstr(c.error, "model_cpu_s") && strstr(c.error, "at most 1e+06"), "%s",
+              c.error);
+    CHECK(sp_limit(&c.limits, &c.limits.model_cpu_s) == 120); /* unchanged */
+    CHECK(sp_limits_set(&c, &c.limits, "point_count", "1e13") == SP_ERR_INVALID);
+    CHECK(sp_limits_set(&c, &c.limits, "yaml_memory_mb", "0") == SP_ERR_INVALID);
+    CHECK(sp_limits_set(&c, &c.limits, "yaml_cpu_s", "nan") == SP_ERR_INVALID);
+    CHECK(sp_limits_set(&c, &c.limits, "model_cpus", "3") == SP_ERR_INVALID);
+    CHECK_MSG(strstr(c.error, "did you mean 'model_cpu_s'"), "%s", c.error);
+}
+
 TEST(fresh_worker_per_call)
 {
     sp_context ctx;
@@ -165,6 +185,7 @@ TEST(kept_worker_survives_its_deaths)
 
 int main(void)
 {
+    RUN(limit_values);
     RUN(fresh_worker_per_call);
     RUN(kept_worker_survives_its_deaths);
     return sp_test_summary();
