@@ -25,6 +25,8 @@ int sp_bench_occlusion(sp_context *ctx, int quick);
 /* The dense-surface part: a frame of the shaded dense bunny end to end
  * (cmd_bench_dense.c). */
 int sp_bench_dense(sp_context *ctx, int quick);
+/* Anisotropic points against constant amplitudes (cmd_bench_aniso.c). */
+int sp_bench_aniso(sp_context *ctx, int quick);
 /* The facet part of `scanplane bench` (cmd_bench_facet.c). */
 int sp_bench_facets(sp_context *ctx, const sp_display *d, int quick);
 /* The view part of `scanplane bench` (cmd_bench_view.c): 0 on success. */

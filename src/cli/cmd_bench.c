@@ -310,7 +310,7 @@ int sp_cmd_bench(int argc, char **argv)
         return 1;
     }
     fflush(stdout);
-    if (sp_bench_dense(&c.ctx, o.quick))
+    if (sp_bench_dense(&c.ctx, o.quick) || sp_bench_aniso(&c.ctx, o.quick))
         return 1;
     fflush(stdout);
     return sp_bench_view(&c.ctx, &c.display, o.quick) ? 1 : 0;
