@@ -11,5 +11,5 @@ objects:
   - name: sphere
     model: {shape: sphere, radius: 8, segments: 48, rings: 24}
     transform: [{translate: [0, 0, -35]}]
-    material: {ambient: 0.15, diffuse: 0.4, specular: 1.2, shininess: 25, color: [0.6, 0.7, 1]}
+    material: {ambient: 0.1, diffuse: 0.3, specular: 2, shininess: 30, color: [0.6, 0.7, 1]}
     representation: anisotropic

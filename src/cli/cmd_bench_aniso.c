@@ -3,7 +3,7 @@
  * (issue 9: the fast backend must keep >= 50 % of its constant-amplitude
  * rate on anisotropic points).  The shiny sphere of
  * examples/anisotropic/sphere.yaml (radius 8 mm, 35 mm behind the hologram,
- * phong specular 1.2 shininess 25, a point light and a fill light) on one
+ * phong specular 2 shininess 30, a point light and a fill light) on one
  * Mark I frame: its anisotropic points (knotted amplitudes, visible
  * regions from occlusion) are summed by the fast backend, then the same
  * points with their knots replaced by a constant amplitude (the peak), in
@@ -45,10 +45,10 @@ static sp_status sphere_scene(sp_context *ctx, sp_scene *sc)
     snprintf(o->up, sizeof o->up, "y");
     o->fit_scale = 1;
     sp_material_default(&o->material);
-    o->material.ambient = 0.15;
-    o->material.diffuse = 0.4;
-    o->material.specular = 1.2;
-    o->material.shininess = 25;
+    o->material.ambient = 0.1;
+    o->material.diffuse = 0.3;
+    o->material.specular = 2;
+    o->material.shininess = 30;
     o->representation = SP_REPR_ANISOTROPIC;
     sp_surface_default(&o->surface);
     o->steps = calloc(1, sizeof *o->steps);
