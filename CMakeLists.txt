@@ -28,8 +28,9 @@ if(SP_SANITIZE)
 endif()
 option(SP_FUZZ "Build the libFuzzer harnesses (clang; instruments the whole library)" OFF)
 if(SP_FUZZ)
+  # -O1 after the build type's -O0: twice the executions, the same reports
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined -g)
+                      -fno-sanitize-recover=undefined -g -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # POSIX + XSI: rename, mkstemp, fileno, isatty, M_PI.
@@ -143,6 +144,7 @@ add_library(Scanplane::scanplane_static ALIAS scanplane_static)
 file(GLOB CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(scanplane ${CLI_SRCS})
 target_link_libraries(scanplane PRIVATE scanplane_static)
+include(cmake/mpi.cmake)  # MPI for render and fringe, when found (docs/mpi.md)
 
 include(cmake/install.cmake)
 

@@ -521,5 +521,6 @@ SP_END_DECLS
 #include "scanplane/aniso.h"   /* anisotropic points: amplitude knots per view */
 #include "scanplane/dense.h"   /* dense objects -> shaded points with regions  */
 #include "scanplane/flat.h"    /* one handle, flat arrays: for ctypes/FFI    */
+#include "scanplane/stream.h"  /* a frame band by band: rows of the fringe */
 
 #endif /* SCANPLANE_H */
