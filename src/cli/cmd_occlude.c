@@ -17,9 +17,10 @@ static const char HELP[] =
     "\n"
     "Occlusion processing (the seed's OccFilt): wireframe objects become point\n"
     "sources on their polygon edges, dense ones shaded points packed along\n"
-    "their faces (docs/dense.md), one line per scanplane, each with the\n"
-    "hologram regions through which it is visible.  With no SCENE the\n"
-    "built-in tumbling cubes are used.\n"
+    "their faces (docs/dense.md), microfacet ones random facets tiling their\n"
+    "faces, lit by the lights (docs/facet.md), one line per scanplane, each\n"
+    "with the hologram regions through which it is visible.  With no SCENE\n"
+    "the built-in tumbling cubes are used.\n"
     "\n"
     "  -o, --output FILE  point file to write (required)\n"
     SP_CLI_FRAMES_HELP("0")

@@ -68,7 +68,7 @@ sp_status sp_facet_tile_segment(sp_context *ctx, const sp_facet_dist *f, double 
         double l, a;
         if (++draws > max_draws || t->count >= max_facets)
             return sp_fail(ctx, SP_ERR_RANGE,
-                           "facet tiling: a %g segment needs more than %ld facets (or the "
+                           "facet tiling: a segment %g long needs more than %ld facets (or the "
                            "facets hardly advance: mean width too small)", width, max_facets);
         if (!sp_facet_draw(f, r, &l, &a))
             continue;

@@ -156,8 +156,14 @@ static sp_status tile_mask(const mf_env *env, sp_context *lctx, int j, const sp_
     sp_facet_rng r;
     sp_facet_rng_seed(&r, obj->facets.seed, stream_of(m->object, m->polygon, j));
     sp_status st = sp_facet_tile_segment(lctx, &obj->facets, 1e-3, w, &r, MAX_FACETS, t);
-    if (st)
-        return st;
+    if (st) {
+        char why[SP_ERROR_MAX];
+        snprintf(why, sizeof why, "%s", lctx->error);
+        return sp_fail(lctx, st,
+                       "object '%s', polygon %d (a %g mm cross-section; facet lengths "
+                       "are in um): %s",
+                       obj->name, m->polygon - env->base[m->object], w, why);
+    }
     const sp_mesh *mesh = &env->meshes[m->object];
     sp_vec3 N = mesh->pnormal[m->polygon - env->base[m->object]];
     for (int i = 0; i < t->count && !st; i++)
@@ -190,11 +196,61 @@ static int gather_lights(const sp_scene *sc, mf_light **out)
     return n;
 }
 
+/* Refuse, before tiling, a frame whose microfacet masks would need more
+ * than MAX_FACETS facets: the expected count of a mask is its width over
+ * the distribution's mean facet width eta_w (analytic).  Saves building
+ * (and holding) millions of facets only to reject them. */
+static sp_status check_facet_count(sp_context *ctx, const sp_scene *sc, int nmeshes,
+                                   const sp_maskset *masks)
+{
+    double *expect = calloc((size_t)(nmeshes > 0 ? nmeshes : 1), sizeof *expect);
+    double *eta = calloc((size_t)(nmeshes > 0 ? nmeshes : 1), sizeof *eta);
+    sp_status st = SP_OK;
+    if (!expect || !eta)
+        st = sp_fail(ctx, SP_ERR_NOMEM, "microfacets: out of memory");
+    for (int i = 0; i < nmeshes && !st; i++) {
+        sp_facet_stats fs;
+        if (sc->objects[i].representation != SP_REPR_MICROFACET)
+            continue;
+        if ((st = sp_facet_stats_analytic(ctx, &sc->objects[i].facets, &fs)))
+            break;
+        eta[i] = fs.mean_width.analytic * 1e-3; /* um -> mm */
+    }
+    for (int j = 0; j < masks->nlines && !st; j++)
+        for (int k = 0; k < masks->lines[j].count; k++) {
+            const sp_mask *m = &masks->lines[j].v[k];
+            if (m->object >= 0 && m->object < nmeshes && eta[m->object] > 0 &&
+                (m->nx != 0 || m->nz != 0)) /* as tile_mask: edge-on faces untiled */
+                expect[m->object] += hypot(m->x1 - m->x0, m->z1 - m->z0) / eta[m->object];
+        }
+    double total = 0;
+    for (int i = 0; i < nmeshes && !st; i++)
+        total += expect[i];
+    for (int i = 0; i < nmeshes && !st; i++)
+        if (total > (double)MAX_FACETS && expect[i] > 0.5 * total)
+            st = sp_fail(ctx, SP_ERR_RANGE,
+                         "microfacets: object '%s' would need about %.3g facets in this frame "
+                         "(mean facet width %.3g um; at most %ld facets a frame): use longer "
+                         "facets (facets: length, in um) or a smaller object",
+                         sc->objects[i].name, expect[i], eta[i] * 1e3, MAX_FACETS);
+    if (!st && total > (double)MAX_FACETS)
+        st = sp_fail(ctx, SP_ERR_RANGE,
+                     "microfacets: the microfacet objects would need about %.3g facets in this "
+                     "frame (at most %ld): use longer facets (facets: length, in um)",
+                     total, MAX_FACETS);
+    free(expect);
+    free(eta);
+    return st;
+}
+
 sp_status sp_microfacet_emit(sp_context *ctx, const sp_display *d, const sp_scene *sc,
                              const sp_mesh *meshes, int nmeshes, const sp_maskset *masks,
                              sp_pointset *out, size_t *count)
 {
     mf_env env = {d, sc, meshes, nmeshes, NULL, NULL, 0, sp_display_k(d)};
+    sp_status pre = check_facet_count(ctx, sc, nmeshes, masks);
+    if (pre)
+        return pre;
     int *base = calloc((size_t)(nmeshes > 0 ? nmeshes : 1), sizeof *base);
     if (!base)
         return sp_fail(ctx, SP_ERR_NOMEM, "microfacets: out of memory");

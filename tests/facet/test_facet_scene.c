@@ -4,7 +4,11 @@
  *   - `facets:` keys parse into the object (lengths in um), errors located;
  *   - every face ∩ scanplane segment is tiled: the facets of a plate cover
  *     its width in every scanplane it crosses, and lie near its plane;
- *   - each facet's phase and tilt are the incident wave's at its ends;
+ *   - each facet's phase and tilt are the incident wave's at its ends, for
+ *     a directional and for a point light, and its amplitude the specular
+ *     coefficient times the cosine of incidence times its length in um;
+ *   - facets too small for the frame are refused before tiling, naming the
+ *     object;
  *   - a smooth plate (zero angle spread) lit obliquely sends its light
  *     toward the mirror direction only (energy in the eye against eye
  *     position, sp_view_render);
@@ -108,6 +112,82 @@ TEST(every_segment_is_tiled_and_lit)
         CHECK(zdev < 0.05);             /* roughness of a few um, not mm */
     }
     sp_pointset_free(&ps);
+    sp_scene_free(&sc);
+}
+
+TEST(point_light_phase_tilt_and_amplitude)
+{
+    /* a point light at S: phase k |P1 - S| (mod 2 pi) at end 1, tilt
+     * k (|P2 - S| - |P1 - S|), amplitude k_s I cos(incidence at the centre)
+     * l_um, the facet normal recomputed here from its ends (the plate faces
+     * +z, so the facet's normal is the perpendicular on the +z side) */
+    const double S[3] = {3, 0.3, 20};
+    char buf[2048];
+    snprintf(buf, sizeof buf,
+             "display: {scanplanes: 3, samples: 16384}\n"
+             "lights:\n  - point: {position: [%g, %g, %g], intensity: 0.8}\n"
+             "objects:\n"
+             "  - model: {shape: plate, size: [4, 1.2]}\n"
+             "    transform: [{translate: [0, 0, -30]}]\n"
+             "    material: {specular: 0.6}\n"
+             "    representation: microfacet\n"
+             "    facets: {length: {uniform: [2, 12]}, angle: {gaussian_deg: 20}, seed: 5}\n",
+             S[0], S[1], S[2]);
+    sp_scene sc;
+    sp_pointset ps;
+    CHECK(load_text(buf, &sc) == SP_OK);
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    CHECK(sp_occlude_scene(&ctx_, &sc, NULL, 0, &o, &ps, NULL) == SP_OK);
+    double k = sp_display_k(&sc.display), worst_amp = 0;
+    int n = 0;
+    for (int j = 0; j < ps.nlines; j++)
+        for (int i = 0; i < ps.lines[j].count; i++) {
+            const sp_emitter *e = &ps.lines[j].pts[i];
+            double y = e->y;
+            double r1 = sqrt(pow(e->x - S[0], 2) + pow(y - S[1], 2) + pow(e->z - S[2], 2));
+            double r2 = sqrt(pow(e->x2 - S[0], 2) + pow(y - S[1], 2) + pow(e->z2 - S[2], 2));
+            double dp = remainder(e->phase - k * r1, 2 * M_PI);
+            CHECK_NEAR(dp, 0, 1e-6);
+            CHECK_NEAR(e->tilt, k * (r2 - r1), 1e-7 * k * fabs(r2 - r1) + 1e-6);
+            double len = hypot(e->x2 - e->x, e->z2 - e->z);
+            double fx = -(e->z2 - e->z) / len, fz = (e->x2 - e->x) / len;
+            if (fz < 0) {
+                fx = -fx;
+                fz = -fz;
+            }
+            double cx = 0.5 * (e->x + e->x2), cz = 0.5 * (e->z + e->z2);
+            double vx = S[0] - cx, vy = S[1] - y, vz = S[2] - cz;
+            double v = sqrt(vx * vx + vy * vy + vz * vz);
+            double cosi = (fx * vx + fz * vz) / v;
+            CHECK(cosi > 0);
+            double want = 0.6 * 0.8 * cosi * len * 1e3;
+            worst_amp = fmax(worst_amp, fabs(e->amplitude - want) / want);
+            n++;
+        }
+    printf("point light: %d facets, worst amplitude error %.2g\n", n, worst_amp);
+    CHECK(n > 1000);
+    CHECK(worst_amp < 1e-9);
+    sp_pointset_free(&ps);
+    sp_scene_free(&sc);
+}
+
+TEST(too_small_facets_are_refused_before_tiling)
+{
+    sp_scene sc;
+    sp_pointset ps;
+    CHECK(load_text("display: {scanplanes: 3, samples: 16384}\n"
+                    "objects:\n"
+                    "  - name: dust\n"
+                    "    model: {shape: plate, size: [4, 1.2]}\n"
+                    "    transform: [{translate: [0, 0, -30]}]\n"
+                    "    representation: microfacet\n"
+                    "    facets: {length: {uniform: [0.0001, 0.0002]}}\n",
+                    &sc) == SP_OK);
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    CHECK(sp_occlude_scene(&ctx_, &sc, NULL, 0, &o, &ps, NULL) == SP_ERR_RANGE);
+    CHECK(strstr(ctx_.error, "'dust'") && strstr(ctx_.error, "longer facets"));
     sp_scene_free(&sc);
 }
 
@@ -279,6 +359,8 @@ int main(void)
     ctx_.quiet = 1;
     RUN(facets_key_parses_and_errors_are_located);
     RUN(every_segment_is_tiled_and_lit);
+    RUN(point_light_phase_tilt_and_amplitude);
+    RUN(too_small_facets_are_refused_before_tiling);
     RUN(smooth_plate_sends_light_toward_the_mirror_direction_only);
     RUN(microfacet_objects_occlude_like_any_other);
     RUN(examples_load);
