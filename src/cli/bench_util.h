@@ -44,6 +44,10 @@ void sp_bench_passive_wait(void);
  * the ratio two free cores would give (cmd_bench_cores.c). */
 int sp_bench_cores(sp_context *ctx, const sp_display *d, const sp_pointset *ps, float *frame,
                    int quick);
+/* The shaded bunny of examples/bunny_dense.yaml (glmark2-data's bunny.obj)
+ * as representation r, built in memory (cmd_bench_dense.c). */
+sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc);
+#define SP_BENCH_BUNNY_PATH "/usr/share/glmark2/models/bunny.obj"
 /* Both kernels per instruction-set build on nl lines. */
 void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                             int nl);

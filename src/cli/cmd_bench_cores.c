@@ -16,6 +16,7 @@
 #include "cli/bench_util.h"
 #include "cli/cli.h"
 #include "fringe/fringe_internal.h" /* fr_pool_clocks */
+#include "scanplane/view.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -166,6 +167,182 @@ static void print_row(const char *name, const stage_time *t, const char *reason)
     printf("\n");
 }
 
+/* ---- the scene stages (the dense bunny of `bench`'s dense part) ------- */
+
+typedef struct bench_scene {
+    sp_scene sc;
+    sp_mesh m;
+    sp_occlude_opts o;
+    sp_maskset ms;          /* the bunny's masks (kept for occlusion)        */
+    sp_dense_plan *plan;    /* kept for the points                          */
+    sp_pointset edges, pts; /* inputs of the occlusion rows                  */
+    sp_pointset out;        /* each stage's output, freed before the next   */
+    const sp_display *vd;   /* the view rows: the benchmark's frame          */
+    const float *frame;
+    sp_view_opts vo;
+    double zone_lo, zone_hi;
+    sp_view_image ims[7];
+} bench_scene;
+
+static int stage_slice_points(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    sp_pointset_free(&b->out);
+    return sp_slice_points(ctx, &b->sc.display, &b->m, 1, &b->o, &b->out, NULL)
+               ? sp_cli_error(ctx) : 0;
+}
+
+static int stage_slice_masks(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    sp_maskset ms;
+    if (sp_slice_masks(ctx, &b->sc.display, &b->m, 1, &b->o, &ms))
+        return sp_cli_error(ctx);
+    sp_maskset_free(&ms);
+    return 0;
+}
+
+static int stage_dense_plan(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    sp_dense_object ob = sp_dense_object_of(&b->sc, 0, 0, &b->m);
+    sp_dense_plan *plan = NULL;
+    sp_status s = sp_dense_plan_make(ctx, &b->sc.display, &ob, 1, &b->ms, &plan);
+    sp_dense_plan_free(plan);
+    return s ? sp_cli_error(ctx) : 0;
+}
+
+static int stage_dense_emit(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    sp_dense_env env = sp_dense_env_of(&b->sc);
+    sp_pointset_free(&b->out);
+    if (sp_pointset_init(&b->out, b->sc.display.scanplanes) ||
+        sp_dense_emit(ctx, &b->sc.display, b->plan, 0, &env, &b->out, &b->out, NULL))
+        return sp_cli_error(ctx);
+    return 0;
+}
+
+static int occlude_into(sp_context *ctx, bench_scene *b, const sp_pointset *in)
+{
+    sp_pointset_free(&b->out);
+    return sp_occlude_lines(ctx, &b->sc.display, in, &b->ms, &b->o, &b->out, NULL)
+               ? sp_cli_error(ctx) : 0;
+}
+
+static int stage_occlude_dense(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    return occlude_into(ctx, b, &b->pts);
+}
+
+static int stage_occlude_edges(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    return occlude_into(ctx, b, &b->edges);
+}
+
+static void free_views(bench_scene *b)
+{
+    for (int i = 0; i < 7; i++)
+        sp_view_image_free(&b->ims[i]);
+}
+
+static int stage_view_one(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    sp_view_opts o = b->vo;
+    o.eye_x_mm = 0.5 * (b->zone_lo + b->zone_hi);
+    free_views(b);
+    ctx->backend = SP_BACKEND_FAST;
+    return sp_view_render(ctx, b->vd, b->frame, &o, &b->ims[0]) ? sp_cli_error(ctx) : 0;
+}
+
+static int stage_view_sweep(sp_context *ctx, void *arg)
+{
+    bench_scene *b = arg;
+    free_views(b);
+    ctx->backend = SP_BACKEND_FAST;
+    return sp_view_sweep(ctx, b->vd, b->frame, &b->vo, SP_SWEEP_EYE, b->zone_lo, b->zone_hi, 7,
+                         b->ims)
+               ? sp_cli_error(ctx) : 0;
+}
+
+/* The inputs every scene row needs, made once (1 thread is enough). */
+static int scene_setup(sp_context *ctx, bench_scene *b)
+{
+    sp_occlude_opts_default(&b->o);
+    sp_dense_env env;
+    if (sp_bench_bunny_scene(ctx, SP_REPR_DENSE, &b->sc) ||
+        sp_scene_object_mesh(ctx, &b->sc, 0, 0, &b->m) ||
+        sp_slice_points(ctx, &b->sc.display, &b->m, 1, &b->o, &b->edges, NULL) ||
+        sp_slice_masks(ctx, &b->sc.display, &b->m, 1, &b->o, &b->ms))
+        return sp_cli_error(ctx);
+    sp_dense_object ob = sp_dense_object_of(&b->sc, 0, 0, &b->m);
+    env = sp_dense_env_of(&b->sc);
+    if (sp_dense_plan_make(ctx, &b->sc.display, &ob, 1, &b->ms, &b->plan) ||
+        sp_pointset_init(&b->pts, b->sc.display.scanplanes) ||
+        sp_dense_emit(ctx, &b->sc.display, b->plan, 0, &env, &b->pts, &b->pts, NULL) ||
+        sp_occlude_cull(ctx, &b->sc.display, &b->o, &b->pts, NULL))
+        return sp_cli_error(ctx);
+    sp_view_opts_default(&b->vo);
+    b->vo.focus_mm = -36.0;
+    return sp_view_zone(ctx, b->vd, 0.0, b->vo.pupil_mm, &b->zone_lo, &b->zone_hi)
+               ? sp_cli_error(ctx) : 0;
+}
+
+static void scene_free(bench_scene *b)
+{
+    free_views(b);
+    sp_pointset_free(&b->out);
+    sp_pointset_free(&b->pts);
+    sp_pointset_free(&b->edges);
+    sp_dense_plan_free(b->plan);
+    sp_maskset_free(&b->ms);
+    sp_mesh_free(&b->m);
+    sp_scene_free(&b->sc);
+}
+
+/* Slicing, dense population and shading, occlusion (the bunny, one Mark I
+ * frame) and the views of the benchmark's frame, one row each. */
+static int scene_rows(sp_context *ctx, int reps, const sp_display *d, const float *frame)
+{
+    FILE *f = fopen(SP_BENCH_BUNNY_PATH, "rb");
+    if (!f) {
+        printf("    (scene stages skipped: %s not found, package glmark2-data)\n",
+               SP_BENCH_BUNNY_PATH);
+        return 0;
+    }
+    fclose(f);
+    bench_scene b;
+    memset(&b, 0, sizeof b);
+    b.vd = d;
+    b.frame = frame;
+    static const struct {
+        const char *name;
+        stage_fn fn;
+        const char *reason;
+    } rows[] = {
+        {"slice: edge points", stage_slice_points, NULL},
+        {"slice: masks", stage_slice_masks, NULL},
+        {"dense: plan", stage_dense_plan, NULL},
+        {"dense: points+shading", stage_dense_emit, NULL},
+        {"occlusion: dense pts", stage_occlude_dense, NULL},
+        {"occlusion: edge pts", stage_occlude_edges, NULL},
+        {"view: one eye", stage_view_one, NULL},
+        {"view: 7-eye sweep", stage_view_sweep, NULL},
+    };
+    int rc = scene_setup(ctx, &b);
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0] && !rc; k++) {
+        stage_time t;
+        if (!(rc = time_stage(ctx, reps, rows[k].fn, &b, &t)))
+            print_row(rows[k].name, &t, rows[k].reason);
+        fflush(stdout);
+    }
+    scene_free(&b);
+    return rc;
+}
+
 int sp_bench_cores(sp_context *ctx, const sp_display *d, const sp_pointset *ps, float *frame,
                    int quick)
 {
@@ -222,6 +399,8 @@ int sp_bench_cores(sp_context *ctx, const sp_display *d, const sp_pointset *ps, 
         if (!(rc = time_stage(&c, reps, stage_encode, &b, &t)))
             print_row(enc[k].name, &t, enc[k].reason);
     }
+    if (!rc)
+        rc = scene_rows(&c, reps, d, frame);
     sp_bench_load(load1, sizeof load1);
     printf("    (wall ratio: of wall-clock times, which on a loaded machine measures the load "
            "too;\n     free cores: 1-thread CPU time / CPU time of the busier of the 2 threads "

@@ -8,6 +8,7 @@
  * occlusion of the dense points by the depth-sorted and the all-pairs loops
  * (same output checked).  Wall-clock seconds, best of repeats, all threads.
  */
+#include "cli/bench_util.h"
 #include "cli/cli.h"
 
 #include <math.h>
@@ -26,7 +27,7 @@ static double now_s(void)
 }
 
 /* The scene of examples/bunny_dense.yaml, built here (no file needed). */
-static sp_status bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc)
+sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc)
 {
     sp_status st = sp_scene_default(ctx, sc); /* defaults: Mark I, lights */
     if (st)
@@ -167,7 +168,7 @@ int sp_bench_dense(sp_context *ctx, int quick)
     fclose(f);
     sp_scene dense, wire;
     memset(&wire, 0, sizeof wire);
-    if (bunny_scene(ctx, SP_REPR_DENSE, &dense) || bunny_scene(ctx, SP_REPR_WIREFRAME, &wire)) {
+    if (sp_bench_bunny_scene(ctx, SP_REPR_DENSE, &dense) || sp_bench_bunny_scene(ctx, SP_REPR_WIREFRAME, &wire)) {
         sp_scene_free(&dense);
         sp_scene_free(&wire);
         return sp_cli_error(ctx);

@@ -29,6 +29,7 @@
 typedef struct edge_rec {
     int a, b;     /* canonical vertex ids, a < b */
     int poly[2];  /* scene-global parent polygons, -1 if none */
+    int src;      /* the (local) polygon it was read from            */
 } edge_rec;
 
 static int cmp_edge(const void *pa, const void *pb)
@@ -39,6 +40,17 @@ static int cmp_edge(const void *pa, const void *pb)
     if (x->b != y->b)
         return x->b < y->b ? -1 : 1;
     return 0;
+}
+
+/* cmp_edge, ties broken by the polygon read from: a total order, so every
+ * sort (serial or parallel) gives the order of a stable sort of the edges
+ * as read, in which the first polygons of a shared edge are its first two
+ * readers. */
+static int cmp_edge_read(const void *pa, const void *pb)
+{
+    const edge_rec *x = pa, *y = pb;
+    int c = cmp_edge(pa, pb);
+    return c ? c : (x->src > y->src) - (x->src < y->src);
 }
 
 typedef struct vkey {
@@ -59,7 +71,49 @@ static int cmp_vkey(const void *pa, const void *pb)
 }
 
 /* canon[v] = smallest vertex id at the same exact position. */
-static sp_status canonical_vertices(const sp_mesh *m, int **canon_out)
+/*
+ * qsort of n elements under a total order cmp, on up to `threads` threads:
+ * parts sorted at the same time, then merged (a total order makes the
+ * result the one sorted order, whatever the split).  Returns SP_ERR_NOMEM
+ * when the merge buffer cannot be had.
+ */
+enum { SORT_PARTS_MAX = 8, SORT_PARALLEL_MIN = 20000 };
+
+static sp_status sort_total(void *base, size_t n, size_t size,
+                            int (*cmp)(const void *, const void *), int threads)
+{
+    int parts = threads < SORT_PARTS_MAX ? threads : SORT_PARTS_MAX;
+    if (parts < 2 || n < SORT_PARALLEL_MIN) {
+        qsort(base, n, size, cmp);
+        return SP_OK;
+    }
+    char *b = base, *out = malloc(n * size);
+    if (!out)
+        return SP_ERR_NOMEM;
+    size_t at[SORT_PARTS_MAX + 1];
+    for (int k = 0; k <= parts; k++)
+        at[k] = n * (size_t)k / (size_t)parts;
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+    for (int k = 0; k < parts; k++)
+        qsort(b + at[k] * size, at[k + 1] - at[k], size, cmp);
+    size_t head[SORT_PARTS_MAX];
+    for (int k = 0; k < parts; k++)
+        head[k] = at[k];
+    for (size_t i = 0; i < n; i++) { /* the smallest head, lowest part on ties */
+        int best = -1;
+        for (int k = 0; k < parts; k++)
+            if (head[k] < at[k + 1] &&
+                (best < 0 || cmp(b + head[k] * size, b + head[best] * size) < 0))
+                best = k;
+        memcpy(out + i * size, b + head[best] * size, size);
+        head[best]++;
+    }
+    memcpy(b, out, n * size);
+    free(out);
+    return SP_OK;
+}
+
+static sp_status canonical_vertices(const sp_mesh *m, int **canon_out, int threads)
 {
     int n = m->nverts;
     int *canon = malloc((size_t)(n > 0 ? n : 1) * sizeof *canon);
@@ -71,7 +125,11 @@ static sp_status canonical_vertices(const sp_mesh *m, int **canon_out)
     }
     for (int v = 0; v < n; v++)
         k[v] = (vkey){m->vert[v], v};
-    qsort(k, (size_t)n, sizeof *k, cmp_vkey);
+    if (sort_total(k, (size_t)n, sizeof *k, cmp_vkey, threads)) {
+        free(canon);
+        free(k);
+        return SP_ERR_NOMEM;
+    }
     for (int i = 0; i < n; i++) {
         int same = i > 0 && k[i].p.x == k[i - 1].p.x && k[i].p.y == k[i - 1].p.y &&
                    k[i].p.z == k[i - 1].p.z;
@@ -86,10 +144,10 @@ static sp_status canonical_vertices(const sp_mesh *m, int **canon_out)
  * marks polygons (local ids) that give no points. */
 static sp_status unique_edges(const sp_mesh *m, int poly_base,
                               const unsigned char *culled, edge_rec **out,
-                              int *nout)
+                              int *nout, int threads)
 {
     int *canon = NULL;
-    sp_status st = canonical_vertices(m, &canon);
+    sp_status st = canonical_vertices(m, &canon, threads);
     if (st)
         return st;
     size_t total = 0;
@@ -112,11 +170,15 @@ static sp_status unique_edges(const sp_mesh *m, int poly_base,
             e[n].b = a < b ? b : a;
             e[n].poly[0] = culled && culled[p] ? -2 - p : poly_base + p;
             e[n].poly[1] = -1;
+            e[n].src = p;
             n++;
         }
     }
     free(canon);
-    qsort(e, (size_t)n, sizeof *e, cmp_edge);
+    if (sort_total(e, (size_t)n, sizeof *e, cmp_edge_read, threads)) {
+        free(e);
+        return SP_ERR_NOMEM;
+    }
     /* Merge runs of the same edge: keep the first two polygons. */
     int w = 0;
     for (int i = 0; i < n;) {
@@ -263,6 +325,74 @@ static sp_status slice_edge(const sp_display *d, const sp_mesh *m,
     return slice_shallow(d, p, q, e->poly, object, o, ps);
 }
 
+/* Edges are sliced in this many chunks whatever the thread count, so that
+ * the work divides the same way on any machine (the output would not
+ * differ anyway: see slice_edges). */
+enum { SLICE_CHUNKS = 64, SLICE_PARALLEL_MIN = 2048 };
+
+/* The points of chunk c's edges appended to out, line by line. */
+static sp_status append_chunk(sp_pointset *out, const sp_pointset *part, int j)
+{
+    const sp_line *l = &part->lines[j];
+    for (int i = 0; i < l->count; i++) {
+        sp_status st = sp_pointset_add(out, j, &l->pts[i]);
+        if (st)
+            return st;
+    }
+    return SP_OK;
+}
+
+/*
+ * Slice edges e[0..ne-1] of mesh m (object `object`) into out.  On several
+ * threads the edges are cut into SLICE_CHUNKS runs, each sliced into its
+ * own point set, and every line then takes its runs' points in run order:
+ * exactly the order (and so, after the per-line sort, the output) of the
+ * serial loop over the edges.  The first error in edge order is returned.
+ */
+static sp_status slice_edges(sp_context *ctx, const sp_display *d, const sp_mesh *m,
+                             const edge_rec *e, int ne, int object,
+                             const sp_occlude_opts *o, sp_pointset *out)
+{
+    int nt = sp_context_threads(ctx);
+    sp_status st = SP_OK;
+    if (nt <= 1 || ne < SLICE_PARALLEL_MIN) {
+        for (int k = 0; k < ne && !st; k++)
+            st = slice_edge(d, m, &e[k], object, o, out);
+        return st;
+    }
+    sp_pointset *part = calloc(SLICE_CHUNKS, sizeof *part);
+    sp_status *cst = calloc(SLICE_CHUNKS, sizeof *cst);
+    if (!part || !cst) {
+        free(part);
+        free(cst);
+        return SP_ERR_NOMEM;
+    }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int c = 0; c < SLICE_CHUNKS; c++) {
+        int k0 = (int)((long long)ne * c / SLICE_CHUNKS);
+        int k1 = (int)((long long)ne * (c + 1) / SLICE_CHUNKS);
+        sp_status s = sp_pointset_init(&part[c], d->scanplanes);
+        for (int k = k0; k < k1 && !s; k++)
+            s = slice_edge(d, m, &e[k], object, o, &part[c]);
+        cst[c] = s;
+    }
+    for (int c = 0; c < SLICE_CHUNKS && !st; c++)
+        st = cst[c];
+    if (!st) {
+        int bad = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(| : bad)
+        for (int j = 0; j < d->scanplanes; j++)
+            for (int c = 0; c < SLICE_CHUNKS && !bad; c++)
+                bad |= append_chunk(out, &part[c], j) != SP_OK;
+        st = bad ? SP_ERR_NOMEM : SP_OK;
+    }
+    for (int c = 0; c < SLICE_CHUNKS; c++)
+        sp_pointset_free(&part[c]);
+    free(part);
+    free(cst);
+    return st;
+}
+
 static int cmp_emitter_xz(const void *pa, const void *pb)
 {
     const sp_emitter *x = pa, *y = pb;
@@ -319,10 +449,10 @@ sp_status sp_slice_points(sp_context *ctx, const sp_display *d,
             break;
         edge_rec *e = NULL;
         int ne = 0;
-        st = unique_edges(m, base, culled, &e, &ne);
+        st = unique_edges(m, base, culled, &e, &ne, sp_context_threads(ctx));
         free(culled);
-        for (int k = 0; k < ne && !st; k++)
-            st = slice_edge(d, m, &e[k], i, o, out);
+        if (!st)
+            st = slice_edges(ctx, d, m, e, ne, i, o, out);
         free(e);
         base += m->npolys;
     }
@@ -335,6 +465,8 @@ sp_status sp_slice_points(sp_context *ctx, const sp_display *d,
         return st;
     }
     size_t n = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(sp_context_threads(ctx)) \
+    reduction(+ : n) if (out->nlines > 1)
     for (int j = 0; j < out->nlines; j++) {
         sp_line *l = &out->lines[j];
         dedupe_line(l, o->geom_eps_mm);
