@@ -323,14 +323,28 @@ static int scene_rows(sp_context *ctx, int reps, const sp_display *d, const floa
         stage_fn fn;
         const char *reason;
     } rows[] = {
-        {"slice: edge points", stage_slice_points, NULL},
-        {"slice: masks", stage_slice_masks, NULL},
-        {"dense: plan", stage_dense_plan, NULL},
-        {"dense: points+shading", stage_dense_emit, NULL},
-        {"occlusion: dense pts", stage_occlude_dense, NULL},
-        {"occlusion: edge pts", stage_occlude_edges, NULL},
-        {"view: one eye", stage_view_one, NULL},
-        {"view: 7-eye sweep", stage_view_sweep, NULL},
+        {"slice: edge points", stage_slice_points,
+         "reason: the edges are sorted in parts on both threads but merged in one pass, "
+         "and shared edges are joined serially; the point lists grow by page faults, "
+         "which the kernel serves one at a time"},
+        {"slice: masks", stage_slice_masks,
+         "reason: lines of uneven cost (the faces a scanplane crosses), one at a time "
+         "to the free thread"},
+        {"dense: plan", stage_dense_plan,
+         "reason: a few ms over 64 lines of uneven cost (dynamic chunks of 4)"},
+        {"dense: points+shading", stage_dense_emit,
+         "reason: the view-zone backface test of the whole mesh runs first, serially; "
+         "~10k points in a few ms, lines of uneven cost"},
+        {"occlusion: dense pts", stage_occlude_dense,
+         "reason: lines of uneven cost (most points in the bunny's widest lines)"},
+        {"occlusion: edge pts", stage_occlude_edges,
+         "reason: lines of uneven cost (most points in the bunny's widest lines)"},
+        {"view: one eye", stage_view_one,
+         "reason: the FFT plans are made serially (FFTW planning is not thread-safe) "
+         "before the lines are shared"},
+        {"view: 7-eye sweep", stage_view_sweep,
+         "reason: the FFT plans and the 7 convolution kernels are made serially before "
+         "the lines are shared"},
     };
     int rc = scene_setup(ctx, &b);
     for (size_t k = 0; k < sizeof rows / sizeof rows[0] && !rc; k++) {

@@ -360,7 +360,7 @@ sp_status sp_dense_emit(sp_context *ctx, const sp_display *d, const sp_dense_pla
     sp_display_extent(d, &ee.h0, &ee.h1);
     int nl = plan->nlines, failed = 0;
     size_t total = 0;
-#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 20000)
+#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 2000)
     for (int j = 0; j < nl; j++) {
         emit_env line = ee;
         line.v = plan->masks->lines[j].v;

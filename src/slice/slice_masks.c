@@ -224,7 +224,7 @@ static int cmp_obj(const void *pa, const void *pb)
 /* Stage 3: per-object and per-polygon scanplane ranges, objects sorted by
  * the scanplane where they start (top first). */
 static sp_status build_ranges(const sp_display *d, const sp_mesh *meshes,
-                              int nmeshes, double eps, obj_info *obj)
+                              int nmeshes, double eps, obj_info *obj, int threads)
 {
     int base = 0;
     for (int i = 0; i < nmeshes; i++) {
@@ -236,7 +236,9 @@ static sp_status build_ranges(const sp_display *d, const sp_mesh *meshes,
         obj[i].poly = malloc((size_t)m->npolys * sizeof *obj[i].poly);
         if (!obj[i].poly)
             return SP_ERR_NOMEM;
-        double ylo = HUGE_VAL, yhi = -HUGE_VAL;
+        double ylo = HUGE_VAL, yhi = -HUGE_VAL; /* min and max are exact: any split */
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : ylo) \
+    reduction(max : yhi) if (m->npolys > 2000)
         for (int p = 0; p < m->npolys; p++) {
             const int *ix = m->index + m->poly_start[p];
             double pl = HUGE_VAL, ph = -HUGE_VAL;
@@ -301,7 +303,7 @@ sp_status sp_slice_masks(sp_context *ctx, const sp_display *d,
         return sp_fail(ctx, SP_ERR_NOMEM, "masks: out of memory");
     }
     out->nlines = d->scanplanes;
-    sp_status st = build_ranges(d, meshes, nmeshes, o->geom_eps_mm, obj);
+    sp_status st = build_ranges(d, meshes, nmeshes, o->geom_eps_mm, obj, sp_context_threads(ctx));
     int failed = st != SP_OK;
     size_t npolys = 0;
     for (int i = 0; i < nmeshes; i++)
