@@ -401,7 +401,7 @@ sp_status sp_dense_emit(sp_context *ctx, const sp_display *d, const sp_dense_pla
     size_t total = 0;
     sp_aniso_stats all;
     memset(&all, 0, sizeof all);
-#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 20000 || (ob->anisotropic && plan->count[k] > 500))
+#pragma omp parallel for schedule(dynamic, 2) num_threads(sp_context_threads(ctx)) reduction(+ : total) if (plan->count[k] > 2000 || (ob->anisotropic && plan->count[k] > 500))
     for (int j = 0; j < nl; j++) {
         emit_env line = ee;
         sp_aniso_stats st;
