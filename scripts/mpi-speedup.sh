@@ -17,7 +17,7 @@ one=() two=()
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for ((i = 0; i < repeat; i++)); do
   one+=("$(wall "$sp" "${args[@]}")")
-  two+=("$(wall mpirun --allow-run-as-root --oversubscribe -np 2 "$sp" "${args[@]}")")
+  two+=("$(wall mpirun --allow-run-as-root --oversubscribe --bind-to none -np 2 "$sp" "${args[@]}")")
   echo "run $((i + 1)): 1 process ${one[-1]} s, 2 processes ${two[-1]} s"
 done
 median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }

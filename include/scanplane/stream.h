@@ -18,6 +18,8 @@
 
 #include "../scanplane.h"
 
+#include <stdio.h>
+
 SP_BEGIN_DECLS
 
 /*
@@ -32,6 +34,23 @@ sp_status sp_fringe_rows(sp_context *ctx, const sp_display *d, const sp_pointset
 /* The same for sp_fringe_field_frame: 2 floats (Re, Im) per sample. */
 sp_status sp_fringe_field_rows(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                                int j0, int nrows, float *field);
+
+/* The scanplanes of one band for display d: about 2^21 samples (8 MB of
+ * float rows), at most 16 lines, at least 1 (Mark I: 8 of 64 lines, Mark
+ * II: 8 of 144). */
+int sp_stream_band_lines(const sp_display *d);
+
+/* ---------------------------------------------------------------- */
+/* Point files band by band (the bytes of sp_hiro_write, non-strict)  */
+/* ---------------------------------------------------------------- */
+
+/* The header comment; then lines j0..j1 of ps (each band in turn, *at: the
+ * scanplane the reader is in, -1 before the first band); then the tail of a
+ * frame of nlines lines.  The bytes of sp_hiro_write(ps, strict 0). */
+sp_status sp_hiro_put_head(sp_context *ctx, FILE *f, const char *name);
+sp_status sp_hiro_put_lines(sp_context *ctx, FILE *f, const char *name, const sp_pointset *ps,
+                            int j0, int j1, int *at);
+sp_status sp_hiro_put_tail(sp_context *ctx, FILE *f, const char *name, int at, int nlines);
 
 SP_END_DECLS
 #endif

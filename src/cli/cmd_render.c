@@ -43,6 +43,9 @@ static const char HELP[] =
     "  --no-view          skip the view sweeps\n"
     "  --view-count N     eye positions in each view sweep (default 7)\n"
     "  --no-report        no index.html\n"
+    "  --stream           compute and write each frame band by band (a few\n"
+    "                     scanplanes at a time): the points and fringe rows of a\n"
+    "                     band in memory, not the frame's; no eye views\n"
     SP_CLI_ALLOW_EMPTY_HELP
     OCC_CLI_OPTS_HELP
     "%s";
@@ -54,6 +57,7 @@ typedef struct render_args {
     int report;
     sp_render_report *rep; /* the HTML report, or NULL */
     int allow_empty; /* --allow-empty: write frames that image nothing */
+    int stream;      /* --stream: band by band (render_stream.c), no views */
 } render_args;
 
 /* Mean depth of the visible points: where the view sweep focuses. */
@@ -132,21 +136,26 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     if (s)
         return s;
     s = ra->rep ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
-    if (!s)
+    if (!s && ra->stream) {
+        memset(&ps, 0, sizeof ps);
+        s = sp_render_stream_frame(ctx, sc, d, o, f, stem, ra->formats, &st);
+        stage_done(ra, SP_RR_FRINGE, &t0);
+    } else if (!s)
         s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
     else
         memset(&ps, 0, sizeof ps);
-    stage_done(ra, SP_RR_OCCLUDE, &t0);
-    if (!s) {
+    if (!ra->stream)
+        stage_done(ra, SP_RR_OCCLUDE, &t0);
+    if (!s && !ra->stream) {
         snprintf(path, sizeof path, "%s.hiro", stem);
         s = sp_hiro_write(ctx, path, &ps, 0);
         stage_done(ra, SP_RR_POINTS, &t0);
     }
-    if (!s) {
+    if (!s && !ra->stream) {
         s = sp_fringe_frame(ctx, d, &ps, fr);
         stage_done(ra, SP_RR_FRINGE, &t0);
     }
-    if (!s) {
+    if (!s && !ra->stream) {
         s = write_fringes(ctx, d, fr, stem, ra->formats);
         stage_done(ra, SP_RR_ENCODE, &t0);
     }
@@ -158,7 +167,10 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
             sp_rr_preview(ra->rep, path);
         stage_done(ra, SP_RR_PREVIEW, &t0);
     }
-    if (!s && ra->view && sp_pointset_count(&ps) > 0) {
+    if (!s && ra->rep && ra->view && ra->stream) {
+        sp_rr_no_views(ra->rep, "--stream: the eye views need the whole frame (scanplane "
+                       "view FRAME.npy makes them)");
+    } else if (!s && ra->view && sp_pointset_count(&ps) > 0) {
         s = sp_render_views(ctx, d, fr, mean_depth(&ps), ra->view_count, ra->outdir, f,
                             ra->rep);
         stage_done(ra, SP_RR_VIEWS, &t0);
@@ -213,6 +225,8 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
             ra->report = 0;
         } else if (!strcmp(a, "--allow-empty")) {
             ra->allow_empty = 1;
+        } else if (!strcmp(a, "--stream")) {
+            ra->stream = 1;
         } else if (a[0] == '-' && a[1]) {
             return sp_cli_unknown_option(argv[0], a, HELP, SP_CLI_COMMON_HELP);
         } else if (!ra->scene) {
@@ -253,7 +267,7 @@ static int render_main(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0, 0};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -291,16 +305,17 @@ static int render_main(int argc, char **argv)
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }
-    if (ra.view && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
+    if (ra.view && !ra.stream && d->nyquist != SP_NYQUIST_SINGLE_SIDEBAND)
         sp_warn(ctx, "render: the display uses nyquist: seed (both sidebands): the twin image "
                 "overlaps the virtual image in every view; the default display (preset mark1) "
                 "gives the image alone");
-    float *fr = malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
-    if (!fr)
+    /* --stream holds no frame: its rows go to a spill file (render_stream.c) */
+    float *fr = ra.stream ? NULL : malloc((size_t)d->scanplanes * (size_t)d->samples * sizeof *fr);
+    if (!fr && !ra.stream)
         sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a %d x %d frame", d->scanplanes,
                 d->samples);
     /* every process is ready, or none goes on */
-    if (sp_par_agree(ctx, !fr || start_report(ctx, &ra, d))) {
+    if (sp_par_agree(ctx, (!fr && !ra.stream) || start_report(ctx, &ra, d))) {
         sp_rr_free(ra.rep);
         free(fr);
         sp_scene_free(&sc);

@@ -68,6 +68,13 @@ sp_status sp_rr_pack(sp_context *ctx, const sp_render_report *r, char **buf, siz
 sp_status sp_rr_merge(sp_context *ctx, sp_render_report *r, const char *buf, size_t len);
 sp_status sp_rr_gather(sp_context *ctx, sp_render_report *r);
 
+/* A frame of `render --stream` (render_stream.c): occlusion, point file
+ * stem.hiro and fringe files stem.<each of formats> band by band, with
+ * the bytes of the whole-frame render; *st the whole frame's statistics. */
+sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
+                                 const sp_occlude_opts *o, int frame, const char *stem,
+                                 const char *formats, sp_occlude_stats *st);
+
 /* The view stage of render (render_views.c): the sweep of `count` eyes
  * across the view zone focused at `focus`, written as
  *   view_NNNN.gif (animation), view_eyeKK_NNNN.png (+ .json) for each eye,

@@ -593,3 +593,13 @@ sp_status fr_fringe_frame_kernel(sp_context *ctx, const sp_display *d,
 {
     return frame_impl(ctx, d, ps, kernel, 0, d ? d->scanplanes : 0, frame);
 }
+
+int sp_stream_band_lines(const sp_display *d)
+{
+    /* about 2^21 samples: 8 MB of float rows, a few MB more for the
+     * fringe's per-thread work; 1..16 lines */
+    if (!d || d->samples < 1)
+        return 1;
+    long lines = (1L << 21) / d->samples;
+    return lines < 1 ? 1 : lines > 16 ? 16 : (int)lines;
+}

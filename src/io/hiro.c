@@ -565,6 +565,42 @@ static void write_point(FILE *f, int ordinal, const sp_emitter *e, int strict)
     fputc('\n', f);
 }
 
+static const char HIRO_HEAD[] =
+    "# scanplane point file (Hiroshified, seed Appendix A, with extensions)\n"
+    "# ordinal x_mm z_mm phase_rad amplitude [n start_mm end_mm ...] "
+    "[linear a_end | knots n a0 ... | facet x2_mm z2_mm [tilt rad]]\n";
+
+/* Lines j0..j1 of ps; *last: the scanplane the reader is in (-1 at the
+ * start), moved to the last line written. */
+static void put_lines(FILE *f, const sp_pointset *ps, int j0, int j1, int strict, int *last)
+{
+    for (int j = j0; j <= j1 && j < ps->nlines; j++) {
+        const sp_line *l = &ps->lines[j];
+        if (l->count == 0)
+            continue;
+        /* The reader moves one scanplane per ordinal 0; name any other jump. */
+        if (j != *last + 1)
+            fprintf(f, "scanplane %d\n", j);
+        for (int i = 0; i < l->count; i++)
+            write_point(f, i, &l->pts[i], strict);
+        *last = j;
+    }
+}
+
+/* Trailing empty scanplanes keep the line count (non-strict only). */
+static void put_tail(FILE *f, int last, int nlines)
+{
+    if (nlines - 1 > last)
+        fprintf(f, "scanplane %d\n", nlines - 1);
+}
+
+static sp_status flushed(sp_context *ctx, FILE *f, const char *name)
+{
+    if (fflush(f) || ferror(f))
+        return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", name, strerror(errno));
+    return SP_OK;
+}
+
 sp_status sp_hiro_write_stream(sp_context *ctx, FILE *f, const char *name,
                                const sp_pointset *ps, int strict)
 {
@@ -573,27 +609,34 @@ sp_status sp_hiro_write_stream(sp_context *ctx, FILE *f, const char *name,
     if (s)
         return s;
     if (!strict)
-        fprintf(f, "# scanplane point file (Hiroshified, seed Appendix A, with extensions)\n"
-                   "# ordinal x_mm z_mm phase_rad amplitude [n start_mm end_mm ...] "
-                   "[linear a_end | knots n a0 ... | facet x2_mm z2_mm [tilt rad]]\n");
+        fputs(HIRO_HEAD, f);
     int last = -1; /* the scanplane the reader would be in */
-    for (int j = 0; j < ps->nlines; j++) {
-        const sp_line *l = &ps->lines[j];
-        if (l->count == 0)
-            continue;
-        /* The reader moves one scanplane per ordinal 0; name any other jump. */
-        if (j != last + 1)
-            fprintf(f, "scanplane %d\n", j);
-        for (int i = 0; i < l->count; i++)
-            write_point(f, i, &l->pts[i], strict);
-        last = j;
-    }
-    /* Trailing empty scanplanes: keep the line count (non-strict only). */
-    if (!strict && ps->nlines - 1 > last)
-        fprintf(f, "scanplane %d\n", ps->nlines - 1);
-    if (fflush(f) || ferror(f))
-        return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", name, strerror(errno));
-    return SP_OK;
+    put_lines(f, ps, 0, ps->nlines - 1, strict, &last);
+    if (!strict)
+        put_tail(f, last, ps->nlines);
+    return flushed(ctx, f, name);
+}
+
+sp_status sp_hiro_put_head(sp_context *ctx, FILE *f, const char *name)
+{
+    fputs(HIRO_HEAD, f);
+    return flushed(ctx, f, name);
+}
+
+sp_status sp_hiro_put_lines(sp_context *ctx, FILE *f, const char *name, const sp_pointset *ps,
+                            int j0, int j1, int *at)
+{
+    sp_status s = check_pointset(ctx, name, ps, 0);
+    if (s)
+        return s;
+    put_lines(f, ps, j0 < 0 ? 0 : j0, j1, 0, at);
+    return flushed(ctx, f, name);
+}
+
+sp_status sp_hiro_put_tail(sp_context *ctx, FILE *f, const char *name, int at, int nlines)
+{
+    put_tail(f, at, nlines);
+    return flushed(ctx, f, name);
 }
 
 sp_status sp_hiro_write(sp_context *ctx, const char *path, const sp_pointset *ps, int strict)
