@@ -19,8 +19,12 @@ int sp_cmd_view(int argc, char **argv);
 int sp_cmd_info(int argc, char **argv);
 int sp_cmd_facets(int argc, char **argv);
 
-/* The occlusion part of `scanplane bench` (cmd_bench_occlude.c). */
-int sp_bench_occlusion(sp_context *ctx, int quick);
+/* The occlusion part of `scanplane bench` (cmd_bench_occlude.c); large:
+ * the all-pairs loop on the whole 10^6-point dense scene too. */
+int sp_bench_occlusion(sp_context *ctx, int quick, int large);
+/* Its dense part (cmd_bench_occlude_dense.c): fast vs all-pairs at 10^5
+ * and 10^6 dense points (quick: 10^4 and 10^5). */
+int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large);
 
 /* The dense-surface part: a frame of the shaded dense bunny end to end
  * (cmd_bench_dense.c). */

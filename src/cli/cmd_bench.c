@@ -35,12 +35,16 @@ static const char BENCH_HELP[] =
     "\n"
     "  --quick            a smaller scene and shorter timings (~1 s)\n"
     "  --points N         points per scanplane (default 256, quick 64)\n"
+    "  --occlusion-large  also time the all-pairs occlusion loop on the whole\n"
+    "                     10^6-point dense scene (tens of seconds; by default on a\n"
+    "                     sample of its scanplanes)\n"
     "  (--backend is ignored: both backends are timed)\n"
     "%s";
 
 typedef struct bench_opts {
     int quick;
     int points; /* per scanplane */
+    int occ_large; /* --occlusion-large */
 } bench_opts;
 
 static double now_s(void)
@@ -175,6 +179,8 @@ static int parse_args(sp_cli_common *c, bench_opts *o, int argc, char **argv)
             continue;
         if (!strcmp(argv[i], "--quick")) {
             o->quick = 1;
+        } else if (!strcmp(argv[i], "--occlusion-large")) {
+            o->occ_large = 1;
         } else if (!strcmp(argv[i], "--points") && i + 1 < argc) {
             char *end;
             long v = strtol(argv[++i], &end, 10);
@@ -286,7 +292,7 @@ done:
 int sp_cmd_bench(int argc, char **argv)
 {
     sp_cli_common c;
-    bench_opts o = {0, 0};
+    bench_opts o = {0, 0, 0};
     sp_cli_common_init(&c);
     for (int i = 1; i < argc; i++)
         if (sp_cli_is_help(argv[i])) {
@@ -302,7 +308,7 @@ int sp_cmd_bench(int argc, char **argv)
     if (sp_bench_facets(&c.ctx, &c.display, o.quick))
         return 1;
     fflush(stdout);
-    if (sp_bench_occlusion(&c.ctx, o.quick)) {
+    if (sp_bench_occlusion(&c.ctx, o.quick, o.occ_large)) {
         fprintf(stderr, "scanplane bench: occlusion benchmark failed%s%s\n",
                 c.ctx.error[0] ? ": " : "", c.ctx.error);
         return 1;

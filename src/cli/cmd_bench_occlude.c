@@ -169,7 +169,7 @@ static sp_status make_boxes(sp_context *ctx, int n, sp_mesh *m)
     return SP_OK;
 }
 
-int sp_bench_occlusion(sp_context *ctx, int quick)
+int sp_bench_occlusion(sp_context *ctx, int quick, int large)
 {
     sp_display d;
     sp_display_default(&d);
@@ -231,5 +231,6 @@ int sp_bench_occlusion(sp_context *ctx, int quick)
     free(boxes);
     if (st)
         return sp_cli_error(ctx);
-    return rc;
+    fflush(stdout);
+    return rc | sp_bench_occlusion_dense(ctx, quick, large);
 }

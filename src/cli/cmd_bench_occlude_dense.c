@@ -1,0 +1,289 @@
+/*
+ * cmd_bench_occlude_dense.c -- the dense-occlusion part of `scanplane bench`
+ * (issue 8's targets): exact occlusion (stages 5-7, sp_occlude_lines) of
+ * dense points, the fast hierarchical path (occlude_fast.c) against the
+ * all-pairs loop, in this process, on one Mark I frame of
+ *   the shaded dense bunny (glmark2-data's bunny.obj, 20 mm, 35 mm behind
+ *   the hologram; a UV sphere when the file is missing) in front of a dense
+ *   30 x 24 x 2 mm plate 55 mm behind the hologram
+ * (self-occlusion and object-on-object), at two densities calibrated so
+ * that about 10^5 and 10^6 points enter occlusion (after population,
+ * view-zone culling, the polygon-plane limit and stage 2).
+ *
+ * At 10^5 points both loops run on the whole frame and their outputs are
+ * compared (same points, regions within 1e-9 mm).  At 10^6 points the fast
+ * path runs on the whole frame; the all-pairs loop (points x masks: tens of
+ * seconds) runs on every 8th scanplane and its output is compared with the
+ * fast path's on those lines, and the fast path is timed on the same lines
+ * for the ratio (`--occlusion-large`: the all-pairs loop on the whole frame).
+ * Memory: the fast path's peak scratch (sp_occlude_stats.scratch_bytes),
+ * the output point set (emitters + regions, in per-line arenas) and the
+ * process's peak resident set.
+ */
+#include "cli/cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#define BUNNY_PATH "/usr/share/glmark2/models/bunny.obj"
+#define SAMPLE_STRIDE 8 /* all-pairs on every 8th scanplane at 10^6 points */
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The bunny (or a sphere) and the plate as dense objects 0 and 1 of the
+ * built-in scene's display, lights and materials, at `density` points/mm. */
+static sp_status dense_scene(sp_context *ctx, double density, int *is_bunny, sp_scene *sc)
+{
+    sp_status st = sp_scene_default(ctx, sc);
+    if (st)
+        return st;
+    sp_mesh_free(&sc->objects[2].model);
+    free(sc->objects[2].steps);
+    free(sc->objects[2].anim);
+    memset(&sc->objects[2], 0, sizeof sc->objects[2]);
+    sc->nobjects = 2, sc->frames = 1;
+    FILE *f = fopen(BUNNY_PATH, "rb");
+    *is_bunny = f != NULL;
+    if (f)
+        fclose(f);
+    for (int i = 0; i < 2; i++) {
+        sp_object *o = &sc->objects[i];
+        sp_mesh_free(&o->model);
+        o->representation = SP_REPR_DENSE;
+        sp_surface_default(&o->surface);
+        o->surface.density_per_mm = density;
+        o->nanim = 0;
+        o->steps[0] = (sp_xstep){SP_XS_SCALE, {1, 1, 1}, 0, 0};
+        o->steps[1] = (sp_xstep){SP_XS_ROTATE, {0, 0, 0}, 'y', i ? 0 : 20};
+        o->steps[2] = (sp_xstep){SP_XS_TRANSLATE, {0, 0, i ? -55 : -35}, 0, 0};
+    }
+    snprintf(sc->objects[0].name, sizeof sc->objects[0].name, *is_bunny ? "bunny" : "sphere");
+    snprintf(sc->objects[1].name, sizeof sc->objects[1].name, "plate");
+    if (*is_bunny) {
+        int q = ctx->quiet;
+        ctx->quiet = 1; /* the loader's warnings about degenerate faces */
+        st = sp_mesh_load_file(ctx, BUNNY_PATH, &sc->objects[0].model);
+        ctx->quiet = q;
+        sc->objects[0].steps[0].v[0] = sc->objects[0].steps[0].v[1] =
+            sc->objects[0].steps[0].v[2] = 10; /* bunny.obj is 2 units tall */
+    } else {
+        st = sp_mesh_sphere(ctx, 10, 48, 24, &sc->objects[0].model);
+    }
+    if (!st)
+        st = sp_mesh_box(ctx, 30, 24, 2, &sc->objects[1].model);
+    if (st)
+        sp_scene_free(sc);
+    return st;
+}
+
+/* The frame's occlusion input: populated, culled dense points and the masks
+ * of both objects. */
+static sp_status dense_input(sp_context *ctx, const sp_scene *sc, sp_pointset *pts,
+                             sp_maskset *ms)
+{
+    const sp_display *d = &sc->display;
+    sp_mesh world[2];
+    sp_dense_object ob[2];
+    sp_dense_plan *plan = NULL;
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    memset(world, 0, sizeof world), memset(pts, 0, sizeof *pts), memset(ms, 0, sizeof *ms);
+    sp_status st = SP_OK;
+    for (int i = 0, base = 0; i < 2 && !st; i++) {
+        st = sp_scene_object_mesh(ctx, sc, i, 0, &world[i]);
+        ob[i] = sp_dense_object_of(sc, i, base, &world[i]);
+        base += world[i].npolys;
+    }
+    sp_dense_env env = sp_dense_env_of(sc);
+    if (!st && !(st = sp_slice_masks(ctx, d, world, 2, &o, ms)) &&
+        !(st = sp_pointset_init(pts, d->scanplanes)) &&
+        !(st = sp_dense_plan_make(ctx, d, ob, 2, ms, &plan)))
+        for (int k = 0; k < 2 && !st; k++)
+            st = sp_dense_emit(ctx, d, plan, k, &env, pts, pts, NULL);
+    if (!st)
+        st = sp_occlude_cull(ctx, d, &o, pts, NULL);
+    sp_dense_plan_free(plan);
+    for (int i = 0; i < 2; i++)
+        sp_mesh_free(&world[i]);
+    return st;
+}
+
+/* Every stride-th line of src (the others empty), regions copied. */
+static sp_status sample_lines(const sp_pointset *src, int stride, sp_pointset *out)
+{
+    sp_status st = sp_pointset_init(out, src->nlines);
+    for (int j = 0; j < src->nlines && !st; j += stride)
+        for (int i = 0; i < src->lines[j].count && !st; i++)
+            st = sp_pointset_add(out, j, &src->lines[j].pts[i]);
+    return st;
+}
+
+/* 1 when a and b hold the same points with the same regions (1e-9 mm) on
+ * every stride-th line. */
+static int same_lines(const sp_pointset *a, const sp_pointset *b, int stride)
+{
+    if (a->nlines != b->nlines)
+        return 0;
+    for (int j = 0; j < a->nlines; j += stride) {
+        const sp_line *x = &a->lines[j], *y = &b->lines[j];
+        if (x->count != y->count)
+            return 0;
+        for (int i = 0; i < x->count; i++) {
+            const sp_emitter *e = &x->pts[i], *f = &y->pts[i];
+            if (e->x != f->x || e->z != f->z || e->nregions != f->nregions)
+                return 0;
+            for (int r = 0; r < e->nregions; r++)
+                if (fabs(e->regions[r].start - f->regions[r].start) > 1e-9 ||
+                    fabs(e->regions[r].end - f->regions[r].end) > 1e-9)
+                    return 0;
+        }
+    }
+    return 1;
+}
+
+/* Bytes of a point set's emitters and regions. */
+static size_t pointset_bytes(const sp_pointset *p)
+{
+    size_t n = 0;
+    for (int j = 0; j < p->nlines; j++) {
+        n += (size_t)p->lines[j].cap * sizeof(sp_emitter);
+        for (int i = 0; i < p->lines[j].count; i++)
+            if (p->lines[j].pts[i].nregions > 0)
+                n += (size_t)p->lines[j].pts[i].nregions * sizeof(sp_extent);
+    }
+    return n;
+}
+
+/* Best of reps runs of sp_occlude_lines (fast or all-pairs); the last
+ * run's output in *out (freed first), its stats in *sto. */
+static sp_status time_occlusion(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
+                                const sp_maskset *ms, int fast, int reps, sp_pointset *out,
+                                sp_occlude_stats *sto, double *best)
+{
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    o.accelerate = fast;
+    *best = HUGE_VAL;
+    for (int r = 0; r < reps; r++) {
+        sp_pointset_free(out);
+        memset(sto, 0, sizeof *sto);
+        double t0 = now_s();
+        sp_status st = sp_occlude_lines(ctx, d, pts, ms, &o, out, sto);
+        double t = now_s() - t0;
+        if (st)
+            return st;
+        *best = fmin(*best, t);
+    }
+    return SP_OK;
+}
+
+/* Points entering occlusion at `density`, and the masks. */
+static sp_status count_at(sp_context *ctx, double density, size_t *npts)
+{
+    sp_scene sc;
+    sp_pointset pts;
+    sp_maskset ms;
+    int bunny;
+    sp_status st = dense_scene(ctx, density, &bunny, &sc);
+    if (st)
+        return st;
+    st = dense_input(ctx, &sc, &pts, &ms);
+    *npts = sp_pointset_count(&pts);
+    sp_pointset_free(&pts);
+    sp_maskset_free(&ms);
+    sp_scene_free(&sc);
+    return st;
+}
+
+/* One row: about `target` points; all-pairs on every stride-th line
+ * (stride 1: the whole frame). */
+static int bench_dense_row(sp_context *ctx, double density, int stride, int reps)
+{
+    sp_scene sc;
+    sp_pointset pts, fast, pairs, sub, fsub;
+    sp_maskset ms;
+    sp_occlude_stats sf, sp, ss;
+    int bunny, rc = 1;
+    memset(&fast, 0, sizeof fast), memset(&pairs, 0, sizeof pairs);
+    memset(&sub, 0, sizeof sub), memset(&fsub, 0, sizeof fsub);
+    if (dense_scene(ctx, density, &bunny, &sc))
+        return sp_cli_error(ctx);
+    const sp_display *d = &sc.display;
+    double t_fast, t_pairs, t_fsub = 0;
+    sp_status st = dense_input(ctx, &sc, &pts, &ms);
+    if (!st)
+        st = time_occlusion(ctx, d, &pts, &ms, 1, reps, &fast, &sf, &t_fast);
+    const sp_pointset *ref = &pts;
+    if (!st && stride > 1 && !(st = sample_lines(&pts, stride, &sub))) {
+        ref = &sub;
+        st = time_occlusion(ctx, d, &sub, &ms, 1, reps, &fsub, &ss, &t_fsub);
+    }
+    if (!st)
+        st = time_occlusion(ctx, d, ref, &ms, 0, 1, &pairs, &sp, &t_pairs);
+    if (st) {
+        rc = sp_cli_error(ctx);
+    } else {
+        size_t nm = 0;
+        for (int j = 0; j < ms.nlines; j++)
+            nm += (size_t)ms.lines[j].count;
+        int agree = same_lines(&fast, &pairs, stride);
+        double t_ref_fast = stride > 1 ? t_fsub : t_fast;
+        printf("  %s + plate, %6.1f points/mm: %8zu points in, %8zu visible, %.0f masks/scanplane\n",
+               bunny ? "bunny" : "sphere", density, sp_pointset_count(&pts), sf.points_out,
+               (double)nm / d->scanplanes);
+        printf("    fast %8.1f ms (%.3g point-mask tests), scratch peak %.1f MB, output %.1f MB "
+               "(emitters + regions)\n",
+               1e3 * t_fast, (double)sf.tests, sf.scratch_bytes / 1e6, pointset_bytes(&fast) / 1e6);
+        if (stride > 1)
+            printf("    on every %dth scanplane (%zu points): fast %8.1f ms, all-pairs %8.1f ms "
+                   "(%.3g tests)  speed-up %.1fx  %s\n",
+                   stride, sp_pointset_count(&sub), 1e3 * t_fsub, 1e3 * t_pairs, (double)sp.tests,
+                   t_pairs / t_ref_fast, agree ? "outputs identical" : "OUTPUTS DIFFER");
+        else
+            printf("    all-pairs %8.1f ms (%.3g tests)  speed-up %.1fx  %s\n", 1e3 * t_pairs,
+                   (double)sp.tests, t_pairs / t_ref_fast,
+                   agree ? "outputs identical" : "OUTPUTS DIFFER");
+        rc = agree ? 0 : 1;
+    }
+    sp_pointset_free(&pts), sp_pointset_free(&fast), sp_pointset_free(&pairs);
+    sp_pointset_free(&sub), sp_pointset_free(&fsub);
+    sp_maskset_free(&ms);
+    sp_scene_free(&sc);
+    return rc;
+}
+
+int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
+{
+    static const double targets[2] = {1e5, 1e6};
+    size_t n10;
+    printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, %s):\n",
+           sp_context_threads(ctx), quick ? "single run" : "best of 3 for the fast path");
+    if (count_at(ctx, 10, &n10))
+        return sp_cli_error(ctx);
+    if (!n10) {
+        printf("  skipped: no dense points at 10 points/mm\n");
+        return 1;
+    }
+    int rc = 0;
+    for (int k = 0; k < 2; k++) {
+        double target = quick ? targets[k] / 10 : targets[k];
+        /* the count is proportional to the density (even spacing) */
+        double density = 10.0 * target / (double)n10;
+        int stride = k == 1 && !large ? SAMPLE_STRIDE : 1;
+        rc |= bench_dense_row(ctx, density, stride, quick ? 1 : 3);
+        fflush(stdout);
+    }
+    struct rusage ru;
+    if (!getrusage(RUSAGE_SELF, &ru))
+        printf("  process peak resident set so far: %.0f MB\n", ru.ru_maxrss / 1024.0);
+    return rc;
+}
