@@ -32,54 +32,108 @@
 #define BUNNY_PATH "/usr/share/glmark2/models/bunny.obj"
 #define SAMPLE_STRIDE 8 /* all-pairs on every 8th scanplane at 10^6 points */
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* The bunny (or a sphere) and the plate as dense objects 0 and 1 of the
- * built-in scene's display, lights and materials, at `density` points/mm. */
-static sp_status dense_scene(sp_context *ctx, double density, int *is_bunny, sp_scene *sc)
+/* Best wall-clock and best CPU seconds (all threads) of a timed part: on a
+ * shared machine the CPU time is the steadier of the two. */
+typedef struct bench_time {
+    double wall, cpu;
+} bench_time;
+
+/* One object of a benchmark scene: a bunny (a sphere without the file)
+ * or the plate, at (x, 0, z), turned by deg about y. */
+typedef struct placed {
+    int plate;
+    double x, z, deg;
+} placed;
+
+typedef struct dense_layout {
+    const char *name;
+    int n;
+    placed obj[4];
+} dense_layout;
+
+/* The two scenes: one bunny, and three overlapping bunnies at staggered
+ * depths (three times the masks per scanplane), each before a plate. */
+static const dense_layout LAYOUTS[2] = {
+    {"bunny + plate", 2, {{0, 0, -35, 20}, {1, 0, -55, 0}}},
+    {"3 bunnies + plate", 4, {{0, -7, -30, 20}, {0, 1, -42, 70}, {0, 8, -54, -30}, {1, 0, -68, 0}}},
+};
+
+static int have_bunny(void)
+{
+    FILE *f = fopen(BUNNY_PATH, "rb");
+    if (f)
+        fclose(f);
+    return f != NULL;
+}
+
+/* The bunny, or without the file a 20 mm sphere of about as many masks per
+ * scanplane. */
+static sp_status load_bunny(sp_context *ctx, int is_bunny, sp_mesh *m)
+{
+    if (!is_bunny)
+        return sp_mesh_sphere(ctx, 10, 400, 64, m);
+    int q = ctx->quiet;
+    ctx->quiet = 1; /* the loader's warnings about degenerate faces */
+    sp_status st = sp_mesh_load_file(ctx, BUNNY_PATH, m);
+    ctx->quiet = q;
+    return st;
+}
+
+/* Layout lay as dense objects of the built-in scene's display, lights and
+ * materials, at `density` points/mm (bunnies 20 mm tall, the plate
+ * 30 x 24 x 2 mm). */
+static sp_status dense_scene(sp_context *ctx, const dense_layout *lay, double density,
+                             int *is_bunny, sp_scene *sc)
 {
     sp_status st = sp_scene_default(ctx, sc);
     if (st)
         return st;
-    sp_mesh_free(&sc->objects[2].model);
-    free(sc->objects[2].steps);
-    free(sc->objects[2].anim);
-    memset(&sc->objects[2], 0, sizeof sc->objects[2]);
-    sc->nobjects = 2, sc->frames = 1;
-    FILE *f = fopen(BUNNY_PATH, "rb");
-    *is_bunny = f != NULL;
-    if (f)
-        fclose(f);
-    for (int i = 0; i < 2; i++) {
-        sp_object *o = &sc->objects[i];
-        sp_mesh_free(&o->model);
+    *is_bunny = have_bunny();
+    for (int i = 0; i < sc->nobjects; i++) { /* keep names, materials */
+        sp_mesh_free(&sc->objects[i].model);
+        free(sc->objects[i].anim);
+        sc->objects[i].anim = NULL, sc->objects[i].nanim = 0;
+        if (i >= lay->n)
+            free(sc->objects[i].steps);
+    }
+    int had = sc->nobjects < lay->n ? sc->nobjects : lay->n;
+    sc->nobjects = had, sc->frames = 1;
+    sp_object *objs = realloc(sc->objects, (size_t)lay->n * sizeof *objs);
+    if (!objs) {
+        sp_scene_free(sc);
+        return sp_fail(ctx, SP_ERR_NOMEM, "bench: out of memory");
+    }
+    sc->objects = objs;
+    for (int i = had; i < lay->n; i++) { /* like the built-in ones */
+        objs[i] = objs[0];
+        memset(&objs[i].model, 0, sizeof objs[i].model);
+        objs[i].steps = calloc(3, sizeof *objs[i].steps);
+        sc->nobjects = i + 1;
+        if (!objs[i].steps)
+            st = sp_fail(ctx, SP_ERR_NOMEM, "bench: out of memory");
+    }
+    for (int i = 0; i < lay->n && !st; i++) {
+        sp_object *o = &objs[i];
+        const placed *p = &lay->obj[i];
         o->representation = SP_REPR_DENSE;
         sp_surface_default(&o->surface);
         o->surface.density_per_mm = density;
-        o->nanim = 0;
-        o->steps[0] = (sp_xstep){SP_XS_SCALE, {1, 1, 1}, 0, 0};
-        o->steps[1] = (sp_xstep){SP_XS_ROTATE, {0, 0, 0}, 'y', i ? 0 : 20};
-        o->steps[2] = (sp_xstep){SP_XS_TRANSLATE, {0, 0, i ? -55 : -35}, 0, 0};
+        o->nsteps = 3;
+        double k = p->plate || !*is_bunny ? 1 : 10; /* bunny.obj is 2 units tall */
+        o->steps[0] = (sp_xstep){SP_XS_SCALE, {k, k, k}, 0, 0};
+        o->steps[1] = (sp_xstep){SP_XS_ROTATE, {0, 0, 0}, 'y', p->deg};
+        o->steps[2] = (sp_xstep){SP_XS_TRANSLATE, {p->x, 0, p->z}, 0, 0};
+        snprintf(o->name, sizeof o->name, "%s%d", p->plate ? "plate" : "bunny", i);
+        st = p->plate ? sp_mesh_box(ctx, 30, 24, 2, &o->model)
+                      : load_bunny(ctx, *is_bunny, &o->model);
     }
-    snprintf(sc->objects[0].name, sizeof sc->objects[0].name, *is_bunny ? "bunny" : "sphere");
-    snprintf(sc->objects[1].name, sizeof sc->objects[1].name, "plate");
-    if (*is_bunny) {
-        int q = ctx->quiet;
-        ctx->quiet = 1; /* the loader's warnings about degenerate faces */
-        st = sp_mesh_load_file(ctx, BUNNY_PATH, &sc->objects[0].model);
-        ctx->quiet = q;
-        sc->objects[0].steps[0].v[0] = sc->objects[0].steps[0].v[1] =
-            sc->objects[0].steps[0].v[2] = 10; /* bunny.obj is 2 units tall */
-    } else {
-        st = sp_mesh_sphere(ctx, 10, 48, 24, &sc->objects[0].model);
-    }
-    if (!st)
-        st = sp_mesh_box(ctx, 30, 24, 2, &sc->objects[1].model);
     if (st)
         sp_scene_free(sc);
     return st;
@@ -91,29 +145,32 @@ static sp_status dense_input(sp_context *ctx, const sp_scene *sc, sp_pointset *p
                              sp_maskset *ms)
 {
     const sp_display *d = &sc->display;
-    sp_mesh world[2];
-    sp_dense_object ob[2];
+    int n = sc->nobjects;
+    sp_mesh *world = calloc((size_t)n, sizeof *world);
+    sp_dense_object *ob = calloc((size_t)n, sizeof *ob);
     sp_dense_plan *plan = NULL;
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    memset(world, 0, sizeof world), memset(pts, 0, sizeof *pts), memset(ms, 0, sizeof *ms);
-    sp_status st = SP_OK;
-    for (int i = 0, base = 0; i < 2 && !st; i++) {
+    memset(pts, 0, sizeof *pts), memset(ms, 0, sizeof *ms);
+    sp_status st = world && ob ? SP_OK : sp_fail(ctx, SP_ERR_NOMEM, "bench: out of memory");
+    for (int i = 0, base = 0; i < n && !st; i++) {
         st = sp_scene_object_mesh(ctx, sc, i, 0, &world[i]);
         ob[i] = sp_dense_object_of(sc, i, base, &world[i]);
         base += world[i].npolys;
     }
     sp_dense_env env = sp_dense_env_of(sc);
-    if (!st && !(st = sp_slice_masks(ctx, d, world, 2, &o, ms)) &&
+    if (!st && !(st = sp_slice_masks(ctx, d, world, n, &o, ms)) &&
         !(st = sp_pointset_init(pts, d->scanplanes)) &&
-        !(st = sp_dense_plan_make(ctx, d, ob, 2, ms, &plan)))
-        for (int k = 0; k < 2 && !st; k++)
+        !(st = sp_dense_plan_make(ctx, d, ob, n, ms, &plan)))
+        for (int k = 0; k < n && !st; k++)
             st = sp_dense_emit(ctx, d, plan, k, &env, pts, pts, NULL);
     if (!st)
         st = sp_occlude_cull(ctx, d, &o, pts, NULL);
     sp_dense_plan_free(plan);
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; world && i < n; i++)
         sp_mesh_free(&world[i]);
+    free(world);
+    free(ob);
     return st;
 }
 
@@ -167,33 +224,35 @@ static size_t pointset_bytes(const sp_pointset *p)
  * run's output in *out (freed first), its stats in *sto. */
 static sp_status time_occlusion(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
                                 const sp_maskset *ms, int fast, int reps, sp_pointset *out,
-                                sp_occlude_stats *sto, double *best)
+                                sp_occlude_stats *sto, bench_time *best)
 {
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
     o.accelerate = fast;
-    *best = HUGE_VAL;
+    best->wall = best->cpu = HUGE_VAL;
     for (int r = 0; r < reps; r++) {
         sp_pointset_free(out);
         memset(sto, 0, sizeof *sto);
-        double t0 = now_s();
+        double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
         sp_status st = sp_occlude_lines(ctx, d, pts, ms, &o, out, sto);
-        double t = now_s() - t0;
+        double t = clock_s(CLOCK_MONOTONIC) - t0, c = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
         if (st)
             return st;
-        *best = fmin(*best, t);
+        best->wall = fmin(best->wall, t);
+        best->cpu = fmin(best->cpu, c);
     }
     return SP_OK;
 }
 
 /* Points entering occlusion at `density`, and the masks. */
-static sp_status count_at(sp_context *ctx, double density, size_t *npts)
+static sp_status count_at(sp_context *ctx, const dense_layout *lay, double density,
+                          size_t *npts)
 {
     sp_scene sc;
     sp_pointset pts;
     sp_maskset ms;
     int bunny;
-    sp_status st = dense_scene(ctx, density, &bunny, &sc);
+    sp_status st = dense_scene(ctx, lay, density, &bunny, &sc);
     if (st)
         return st;
     st = dense_input(ctx, &sc, &pts, &ms);
@@ -204,9 +263,10 @@ static sp_status count_at(sp_context *ctx, double density, size_t *npts)
     return st;
 }
 
-/* One row: about `target` points; all-pairs on every stride-th line
+/* One row: layout lay at `density`; all-pairs on every stride-th line
  * (stride 1: the whole frame). */
-static int bench_dense_row(sp_context *ctx, double density, int stride, int reps)
+static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double density, int stride,
+                           int reps)
 {
     sp_scene sc;
     sp_pointset pts, fast, pairs, sub, fsub;
@@ -215,10 +275,10 @@ static int bench_dense_row(sp_context *ctx, double density, int stride, int reps
     int bunny, rc = 1;
     memset(&fast, 0, sizeof fast), memset(&pairs, 0, sizeof pairs);
     memset(&sub, 0, sizeof sub), memset(&fsub, 0, sizeof fsub);
-    if (dense_scene(ctx, density, &bunny, &sc))
+    if (dense_scene(ctx, lay, density, &bunny, &sc))
         return sp_cli_error(ctx);
     const sp_display *d = &sc.display;
-    double t_fast, t_pairs, t_fsub = 0;
+    bench_time t_fast, t_pairs, t_fsub = {0, 0};
     sp_status st = dense_input(ctx, &sc, &pts, &ms);
     if (!st)
         st = time_occlusion(ctx, d, &pts, &ms, 1, reps, &fast, &sf, &t_fast);
@@ -227,8 +287,8 @@ static int bench_dense_row(sp_context *ctx, double density, int stride, int reps
         ref = &sub;
         st = time_occlusion(ctx, d, &sub, &ms, 1, reps, &fsub, &ss, &t_fsub);
     }
-    if (!st)
-        st = time_occlusion(ctx, d, ref, &ms, 0, 1, &pairs, &sp, &t_pairs);
+    if (!st) /* the reference: fewer repeats (seconds each) */
+        st = time_occlusion(ctx, d, ref, &ms, 0, reps > 1 ? 2 : 1, &pairs, &sp, &t_pairs);
     if (st) {
         rc = sp_cli_error(ctx);
     } else {
@@ -236,22 +296,21 @@ static int bench_dense_row(sp_context *ctx, double density, int stride, int reps
         for (int j = 0; j < ms.nlines; j++)
             nm += (size_t)ms.lines[j].count;
         int agree = same_lines(&fast, &pairs, stride);
-        double t_ref_fast = stride > 1 ? t_fsub : t_fast;
-        printf("  %s + plate, %6.1f points/mm: %8zu points in, %8zu visible, %.0f masks/scanplane\n",
-               bunny ? "bunny" : "sphere", density, sp_pointset_count(&pts), sf.points_out,
-               (double)nm / d->scanplanes);
-        printf("    fast %8.1f ms (%.3g point-mask tests), scratch peak %.1f MB, output %.1f MB "
-               "(emitters + regions)\n",
-               1e3 * t_fast, (double)sf.tests, sf.scratch_bytes / 1e6, pointset_bytes(&fast) / 1e6);
+        bench_time f = stride > 1 ? t_fsub : t_fast;
+        printf("  %s%s, %5.1f points/mm: %8zu points in, %8zu visible, %.0f masks/scanplane\n",
+               lay->name, bunny ? "" : " (spheres: no bunny.obj)", density,
+               sp_pointset_count(&pts), sf.points_out, (double)nm / d->scanplanes);
+        printf("    fast      %8.1f ms wall, %8.1f ms cpu (%.3g point-mask tests); scratch peak "
+               "%.1f MB, output %.1f MB (emitters + regions, per-line arenas)\n",
+               1e3 * t_fast.wall, 1e3 * t_fast.cpu, (double)sf.tests, sf.scratch_bytes / 1e6,
+               pointset_bytes(&fast) / 1e6);
         if (stride > 1)
-            printf("    on every %dth scanplane (%zu points): fast %8.1f ms, all-pairs %8.1f ms "
-                   "(%.3g tests)  speed-up %.1fx  %s\n",
-                   stride, sp_pointset_count(&sub), 1e3 * t_fsub, 1e3 * t_pairs, (double)sp.tests,
-                   t_pairs / t_ref_fast, agree ? "outputs identical" : "OUTPUTS DIFFER");
-        else
-            printf("    all-pairs %8.1f ms (%.3g tests)  speed-up %.1fx  %s\n", 1e3 * t_pairs,
-                   (double)sp.tests, t_pairs / t_ref_fast,
-                   agree ? "outputs identical" : "OUTPUTS DIFFER");
+            printf("    every %dth scanplane (%zu points): fast %.1f ms wall, %.1f ms cpu\n", stride,
+                   sp_pointset_count(&sub), 1e3 * f.wall, 1e3 * f.cpu);
+        printf("    all-pairs %8.1f ms wall, %8.1f ms cpu (%.3g tests)%s\n", 1e3 * t_pairs.wall,
+               1e3 * t_pairs.cpu, (double)sp.tests, stride > 1 ? " on the same scanplanes" : "");
+        printf("    speed-up %.1fx wall, %.1fx cpu; %s\n", t_pairs.wall / f.wall,
+               t_pairs.cpu / f.cpu, agree ? "outputs identical" : "OUTPUTS DIFFER");
         rc = agree ? 0 : 1;
     }
     sp_pointset_free(&pts), sp_pointset_free(&fast), sp_pointset_free(&pairs);
@@ -263,23 +322,24 @@ static int bench_dense_row(sp_context *ctx, double density, int stride, int reps
 
 int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
 {
-    static const double targets[2] = {1e5, 1e6};
-    size_t n10;
+    /* (layout, points entering occlusion); quick: a tenth of the points */
+    static const struct { int layout; double points; } rows[3] = {{0, 1e5}, {1, 1e5}, {0, 1e6}};
     printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, %s):\n",
-           sp_context_threads(ctx), quick ? "single run" : "best of 3 for the fast path");
-    if (count_at(ctx, 10, &n10))
-        return sp_cli_error(ctx);
-    if (!n10) {
-        printf("  skipped: no dense points at 10 points/mm\n");
-        return 1;
-    }
+           sp_context_threads(ctx), quick ? "single run" : "fast path best of 3");
     int rc = 0;
-    for (int k = 0; k < 2; k++) {
-        double target = quick ? targets[k] / 10 : targets[k];
+    for (int k = 0; k < 3; k++) {
+        const dense_layout *lay = &LAYOUTS[rows[k].layout];
+        size_t n10;
+        if (count_at(ctx, lay, 10, &n10))
+            return sp_cli_error(ctx);
+        if (!n10) {
+            printf("  %s: no dense points at 10 points/mm\n", lay->name);
+            return 1;
+        }
         /* the count is proportional to the density (even spacing) */
-        double density = 10.0 * target / (double)n10;
-        int stride = k == 1 && !large ? SAMPLE_STRIDE : 1;
-        rc |= bench_dense_row(ctx, density, stride, quick ? 1 : 3);
+        double density = 10.0 * (quick ? rows[k].points / 10 : rows[k].points) / (double)n10;
+        int stride = rows[k].points > 5e5 && !large ? SAMPLE_STRIDE : 1;
+        rc |= bench_dense_row(ctx, lay, density, stride, quick ? 1 : 3);
         fflush(stdout);
     }
     struct rusage ru;

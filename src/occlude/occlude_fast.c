@@ -900,25 +900,46 @@ static sp_status prepare_line(const sp_display *d, const sp_line *pts, const sp_
     return st;
 }
 
-static sp_status write_line(const sp_line *pts, const line_ws *L, const thread_ws *ws,
-                            sp_pointset *out, int j)
+/* Line j of the output: the visible points in input order.  Their regions
+ * (in the buffers of threads b0 .. b1-1) are copied into the line's arena
+ * in one block per buffer, not one store per point; emitters with knots go
+ * through sp_pointset_add, which copies their knots too. */
+static sp_status write_line(const sp_line *pts, const line_ws *L, const thread_ws *ws, int b0,
+                            int b1, sp_pointset *out, int j)
 {
     int n = 0;
     for (int i = 0; i < pts->count; i++)
         n += L->res[i].cnt > 0;
-    if (n > 0 && occ_reserve_line(out, j, n))
+    if (n == 0)
+        return SP_OK;
+    if (occ_reserve_line(out, j, n))
         return SP_ERR_NOMEM;
-    for (int i = 0; i < pts->count; i++) {
+    sp_extent *small[16], **block = small;
+    if (b1 - b0 > 16 && !(block = calloc((size_t)(b1 - b0), sizeof *block)))
+        return SP_ERR_NOMEM;
+    sp_status st = SP_OK;
+    for (int b = b0; b < b1 && !st; b++) {
+        block[b - b0] = NULL;
+        if (ws[b].rn > 0 &&
+            !(block[b - b0] = sp_pointset_store(out, j, ws[b].rb, ws[b].rn * sizeof(sp_extent))))
+            st = SP_ERR_NOMEM;
+    }
+    sp_line *l = &out->lines[j];
+    for (int i = 0; i < pts->count && !st; i++) {
         const occ_res *r = &L->res[i];
         if (r->cnt <= 0)
             continue;
         sp_emitter v = pts->pts[i];
         v.nregions = r->cnt;
-        v.regions = ws[r->buf].rb + r->off;
-        if (sp_pointset_add(out, j, &v))
-            return SP_ERR_NOMEM;
+        v.regions = block[r->buf - b0] + r->off;
+        if (v.amp.kind != SP_AMP_KNOTS)
+            l->pts[l->count++] = v;
+        else if (sp_pointset_add(out, j, &v))
+            st = SP_ERR_NOMEM;
     }
-    return SP_OK;
+    if (block != small)
+        free(block);
+    return st;
 }
 
 static void thread_ws_free(thread_ws *w)
@@ -985,7 +1006,7 @@ static sp_status one_line(const sp_display *d, const sp_line *pts, const sp_mask
     if (!st)
         st = process_groups(d, pts, o, L, 0, L->ngrp, &ws[t], t);
     if (!st)
-        st = write_line(pts, L, ws, out, j);
+        st = write_line(pts, L, ws, t, t + 1, out, j);
     take_counts(&ws[t], c);
     return st;
 }
@@ -1057,7 +1078,7 @@ sp_status occ_lines_fast(sp_context *ctx, const sp_display *d, const sp_pointset
                     failed = 1;
                 }
             }
-            if (!failed && write_line(pl, &L[0], W, out, j))
+            if (!failed && write_line(pl, &L[0], W, 0, nt, out, j))
                 failed = 1;
             for (int t = 0; t < nt; t++)
                 take_counts(&W[t], &c[j]);

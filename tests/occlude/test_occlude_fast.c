@@ -491,8 +491,99 @@ TEST(facets_from_centre)
     sp_maskset_free(&ms);
 }
 
+/* Every field of a visible emitter reaches the output of both paths
+ * unchanged (amplitude, phase, normal, y, object, knots), knots copied into
+ * the output's own arena; the regions of each output point are its own. */
+static int same_fields(const sp_emitter *e, const sp_emitter *f)
+{
+    int same = e->x == f->x && e->z == f->z && e->amplitude == f->amplitude &&
+               e->phase == f->phase && e->object == f->object && e->y == f->y &&
+               e->nx == f->nx && e->ny == f->ny && e->nz == f->nz &&
+               e->polygon[0] == f->polygon[0] && e->polygon[1] == f->polygon[1] &&
+               e->amp.kind == f->amp.kind && e->nregions == f->nregions;
+    if (same && e->amp.kind == SP_AMP_KNOTS)
+        same = e->amp.nknots == f->amp.nknots &&
+               !memcmp(e->amp.knots, f->amp.knots, sizeof(double) * (size_t)e->amp.nknots);
+    for (int r = 0; same && r < e->nregions; r++)
+        same = e->regions[r].start == f->regions[r].start && e->regions[r].end == f->regions[r].end;
+    return same;
+}
+
+static void check_fields_kept(int scanplanes, const char *label)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_display d;
+    occ_display(&d, scanplanes, 1.0);
+    sp_mesh m[2];
+    CHECK(sp_mesh_sphere(&ctx, 4, 32, 16, &m[0]) == SP_OK);
+    CHECK(sp_mesh_plate(&ctx, 26, 20, &m[1]) == SP_OK);
+    xform(&m[0], 0.2, 0.4, (sp_vec3){-1.5, 0.1, -32});
+    xform(&m[1], 0, 0.35, (sp_vec3){1, 0, -52});
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    sp_maskset ms;
+    sp_pointset pts, fast, two, ref;
+    unsigned long long s = 11;
+    CHECK(sp_slice_masks(&ctx, &d, m, 2, &o, &ms) == SP_OK);
+    dense_points(&ctx, &d, m, 2, &ms, scanplanes < 8 ? 120 : 8, 20, &s, &pts);
+    double *knots = malloc(3 * sizeof *knots); /* freed before the outputs are read */
+    knots[0] = 0.25, knots[1] = 1, knots[2] = 0.5;
+    long nknot = 0;
+    for (int j = 0; j < pts.nlines; j++)
+        for (int i = 0; i < pts.lines[j].count; i++) {
+            sp_emitter *e = &pts.lines[j].pts[i];
+            e->amplitude = 0.5 + sp_test_rand(&s);
+            e->phase = 6 * sp_test_rand(&s);
+            e->y = 0.01 * j, e->nx = 0.6, e->ny = 0, e->nz = 0.8;
+            if (i % 5 == 0) { /* knotted: the copy in the input's arena */
+                e->amp.kind = SP_AMP_KNOTS;
+                e->amp.nknots = 3;
+                e->amp.knots = sp_pointset_store(&pts, j, knots, sizeof(double) * 3);
+                nknot++;
+            }
+        }
+    CHECK(nknot > 0);
+    free(knots);
+    ctx.threads = 1;
+    CHECK(sp_occlude_lines(&ctx, &d, &pts, &ms, &o, &fast, NULL) == SP_OK);
+    ctx.threads = 2;
+    CHECK(sp_occlude_lines(&ctx, &d, &pts, &ms, &o, &two, NULL) == SP_OK);
+    o.accelerate = 0;
+    CHECK(sp_occlude_lines(&ctx, &d, &pts, &ms, &o, &ref, NULL) == SP_OK);
+    sp_pointset_free(&pts); /* the outputs must own their knots and regions */
+    long bad = 0, knotted = 0, n = 0;
+    for (int j = 0; j < ref.nlines; j++) {
+        CHECK(fast.lines[j].count == ref.lines[j].count && two.lines[j].count == ref.lines[j].count);
+        for (int i = 0; i < ref.lines[j].count && i < fast.lines[j].count &&
+                        i < two.lines[j].count; i++) {
+            const sp_emitter *f = &fast.lines[j].pts[i], *t = &two.lines[j].pts[i];
+            bad += !same_fields(f, &ref.lines[j].pts[i]) || !same_fields(t, &ref.lines[j].pts[i]);
+            knotted += f->amp.kind == SP_AMP_KNOTS;
+            n++;
+        }
+    }
+    CHECK_MSG(bad == 0, "%s: %ld of %ld output emitters differ from the all-pairs loop's", label,
+              bad, n);
+    CHECK(knotted > 0 && n > 1000);
+    printf("  %-22s %ld emitters (%ld knotted) identical in every field\n", label, n, knotted);
+    sp_pointset_free(&fast);
+    sp_pointset_free(&two);
+    sp_pointset_free(&ref);
+    sp_maskset_free(&ms);
+    sp_mesh_free(&m[0]);
+    sp_mesh_free(&m[1]);
+}
+
+TEST(fields_and_knots_kept)
+{
+    check_fields_kept(64, "per line");
+    check_fields_kept(2, "within a line");
+}
+
 int main(void)
 {
+    RUN(fields_and_knots_kept);
     RUN(facets_from_centre);
     RUN(input_regions);
     RUN(interlocking_tori);
