@@ -194,9 +194,15 @@ static int compute_and_write(sp_context *ctx, const sp_display *d, const char *n
     sp_pointset view = *ps; /* shallow: the lines that fit the display */
     if (view.nlines > d->scanplanes)
         view.nlines = d->scanplanes;
-    if (n > 0 && write_fringe(ctx, d, &view, enc, outputs, n))
-        return 1;
-    return field ? write_field(ctx, d, &view, field) : 0;
+    /* the fringe files and the field: one result, all or nothing */
+    if (sp_commit_begin(ctx))
+        return sp_cli_error(ctx);
+    int rc = n > 0 ? write_fringe(ctx, d, &view, enc, outputs, n) : 0;
+    if (!rc && field)
+        rc = write_field(ctx, d, &view, field);
+    if (sp_commit_end(ctx, rc == 0) && rc == 0)
+        rc = sp_cli_error(ctx);
+    return rc;
 }
 
 int sp_cmd_fringe(int argc, char **argv)
@@ -211,6 +217,11 @@ int sp_cmd_fringe(int argc, char **argv)
     if (sp_cli_common_finish(&a.common))
         return 1;
     sp_context *ctx = &a.common.ctx;
+    /* every output is checked before any work */
+    if ((a.noutputs > 0 &&
+         sp_encode_check(ctx, &a.common.display, &a.enc, a.outputs, a.noutputs)) ||
+        (a.field && sp_output_check(ctx, a.field)))
+        return sp_cli_error(ctx);
     sp_pointset ps;
     sp_hiro_origin origin;
     if (sp_hiro_read_origin(ctx, a.points, &ps, &origin))
