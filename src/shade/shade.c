@@ -26,15 +26,15 @@
  * CACM 18(6), 1975; the seed, sections 2.3.2, 5.2.2 and 5.2.4.
  */
 #include "scanplane.h"
+#include "shade/shade_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-static double dot3(sp_vec3 a, sp_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 static sp_vec3 unit3(sp_vec3 a)
 {
-    double len = sqrt(dot3(a, a));
+    double len = sqrt(sp_shade_dot3(a, a));
     if (!(len > 0))
         return (sp_vec3){0, 0, 0};
     return (sp_vec3){a.x / len, a.y / len, a.z / len};
@@ -54,24 +54,38 @@ static sp_vec3 light_dir(const sp_light *l, sp_vec3 p)
     return l->v; /* directional: already a unit vector toward the light */
 }
 
-static sp_shade_terms phong_eval(const sp_shade_model *self, const sp_material *m,
-                                 const sp_shade_lights *L, sp_vec3 p, sp_vec3 n, sp_vec3 v)
+sp_shade_terms sp_shade_eval_with(sp_specular_fn spec, const sp_shade_model *self,
+                                  const sp_material *m, const sp_shade_lights *L, sp_vec3 p,
+                                  sp_vec3 n, sp_vec3 v)
 {
-    (void)self;
     sp_shade_terms t = {m->ambient * L->ambient, 0.0, 0.0};
     for (int i = 0; i < L->nlights; i++) {
         const sp_light *l = &L->lights[i];
         sp_vec3 dir = light_dir(l, p);
-        double ndl = dot3(n, dir);
+        double ndl = sp_shade_dot3(n, dir);
         if (!(ndl > 0))
             continue; /* the light is behind the side that is seen */
         t.diffuse += l->intensity * m->diffuse * ndl;
-        sp_vec3 r = {2 * ndl * n.x - dir.x, 2 * ndl * n.y - dir.y, 2 * ndl * n.z - dir.z};
-        double rv = dot3(r, v);
-        if (rv > 0 && m->specular > 0)
-            t.specular += l->intensity * m->specular * pow(rv, m->shininess);
+        if (m->specular > 0)
+            t.specular += l->intensity * m->specular * spec(self, m, n, dir, ndl, v);
     }
     return t;
+}
+
+/* Phong's S = max(0, R.V)^n, R = 2 (N.L) N - L the mirror direction. */
+static double phong_specular(const sp_shade_model *self, const sp_material *m, sp_vec3 n,
+                             sp_vec3 l, double ndl, sp_vec3 v)
+{
+    (void)self;
+    sp_vec3 r = {2 * ndl * n.x - l.x, 2 * ndl * n.y - l.y, 2 * ndl * n.z - l.z};
+    double rv = sp_shade_dot3(r, v);
+    return rv > 0 ? pow(rv, m->shininess) : 0.0;
+}
+
+static sp_shade_terms phong_eval(const sp_shade_model *self, const sp_material *m,
+                                 const sp_shade_lights *L, sp_vec3 p, sp_vec3 n, sp_vec3 v)
+{
+    return sp_shade_eval_with(phong_specular, self, m, L, p, n, v);
 }
 
 /* cos(alpha)^n ~ exp(-n alpha^2 / 2): a lobe of width 1/sqrt(n) */
@@ -102,7 +116,7 @@ sp_vec3 sp_shade_view_dir(sp_vec3 p, sp_vec3 e)
 
 sp_vec3 sp_shade_facing(sp_vec3 n, sp_vec3 v, int two_sided)
 {
-    if (two_sided && dot3(n, v) < 0)
+    if (two_sided && sp_shade_dot3(n, v) < 0)
         return (sp_vec3){-n.x, -n.y, -n.z};
     return n;
 }

@@ -31,43 +31,10 @@
  */
 #include "core/suggest.h"
 #include "scanplane.h"
+#include "shade/shade_internal.h"
 
 #include <math.h>
 #include <string.h>
-
-static double dot3(sp_vec3 a, sp_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-
-static sp_vec3 light_dir(const sp_light *l, sp_vec3 p)
-{
-    if (l->kind != SP_LIGHT_POINT)
-        return l->v; /* directional: already the unit direction toward it */
-    sp_vec3 d = {l->v.x - p.x, l->v.y - p.y, l->v.z - p.z};
-    double len = sqrt(dot3(d, d));
-    return len > 0 ? (sp_vec3){d.x / len, d.y / len, d.z / len} : (sp_vec3){0, 0, 0};
-}
-
-/* The specular factor S of one light, given N.L > 0. */
-typedef double (*specular_fn)(const sp_shade_model *self, const sp_material *m, sp_vec3 n,
-                              sp_vec3 l, double ndl, sp_vec3 v);
-
-/* Ambient and diffuse as phong; the specular factor from spec. */
-static sp_shade_terms eval_with(specular_fn spec, const sp_shade_model *self,
-                                const sp_material *m, const sp_shade_lights *L, sp_vec3 p,
-                                sp_vec3 n, sp_vec3 v)
-{
-    sp_shade_terms t = {m->ambient * L->ambient, 0.0, 0.0};
-    for (int i = 0; i < L->nlights; i++) {
-        const sp_light *l = &L->lights[i];
-        sp_vec3 dir = light_dir(l, p);
-        double ndl = dot3(n, dir);
-        if (!(ndl > 0))
-            continue; /* the light is behind the side that is seen */
-        t.diffuse += l->intensity * m->diffuse * ndl;
-        if (m->specular > 0)
-            t.specular += l->intensity * m->specular * spec(self, m, n, dir, ndl, v);
-    }
-    return t;
-}
 
 /* ---------------------------------------------------------------- */
 /* blinn_phong                                                       */
@@ -78,17 +45,17 @@ static double blinn_specular(const sp_shade_model *self, const sp_material *m, s
 {
     (void)self, (void)ndl;
     sp_vec3 h = {l.x + v.x, l.y + v.y, l.z + v.z};
-    double len = sqrt(dot3(h, h));
+    double len = sqrt(sp_shade_dot3(h, h));
     if (!(len > 1e-300))
         return 0.0; /* V opposite to L: no half vector, no highlight */
-    double nh = dot3(n, h) / len;
+    double nh = sp_shade_dot3(n, h) / len;
     return nh > 0 ? pow(nh, m->shininess) : 0.0;
 }
 
 static sp_shade_terms blinn_eval(const sp_shade_model *self, const sp_material *m,
                                  const sp_shade_lights *L, sp_vec3 p, sp_vec3 n, sp_vec3 v)
 {
-    return eval_with(blinn_specular, self, m, L, p, n, v);
+    return sp_shade_eval_with(blinn_specular, self, m, L, p, n, v);
 }
 
 /* N.H turns by half as much as V: twice phong's angular width */
@@ -134,7 +101,7 @@ static double table_specular(const sp_shade_model *self, const sp_material *m, s
 {
     (void)m;
     sp_vec3 r = {2 * ndl * n.x - l.x, 2 * ndl * n.y - l.y, 2 * ndl * n.z - l.z};
-    double rv = dot3(r, v);
+    double rv = sp_shade_dot3(r, v);
     rv = rv > 1 ? 1 : rv < -1 ? -1 : rv;
     return profile_at(self->params, acos(rv) * (180.0 / M_PI));
 }
@@ -142,7 +109,7 @@ static double table_specular(const sp_shade_model *self, const sp_material *m, s
 static sp_shade_terms table_eval(const sp_shade_model *self, const sp_material *m,
                                  const sp_shade_lights *L, sp_vec3 p, sp_vec3 n, sp_vec3 v)
 {
-    return eval_with(table_specular, self, m, L, p, n, v);
+    return sp_shade_eval_with(table_specular, self, m, L, p, n, v);
 }
 
 /* The smallest step of the profile: a peak spans at least two of them. */
