@@ -44,9 +44,17 @@ run() {
   mkdir -p "$corpus" "$W/$t/artifacts"
   # -malloc_limit_mb: libFuzzer's own malloc limit would also fire inside the
   # guarded worker (a fork of the harness), which has limits of its own
-  nice -n 10 "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 -rss_limit_mb=4096 \
-    -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" -artifact_prefix="$W/$t/artifacts/" \
-    -print_final_stats=1 "$@" "$corpus" "fuzz/corpus/$t" $(extra_seeds "$t")
+  # the harnesses' scratch folders (fuzz_common.h) go under one folder of
+  # this run, removed when it ends however the fuzzer ends
+  local base=${SP_FUZZ_TMP:-/dev/shm} scratch rc=0
+  [ -w "$base" ] || base=${TMPDIR:-/tmp}
+  scratch=$(mktemp -d "$base/scanplane-fuzz-run.XXXXXX")
+  SP_FUZZ_TMP=$scratch nice -n 10 "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 \
+    -rss_limit_mb=4096 -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" \
+    -artifact_prefix="$W/$t/artifacts/" -print_final_stats=1 "$@" "$corpus" \
+    "fuzz/corpus/$t" $(extra_seeds "$t") || rc=$?
+  rm -rf "$scratch"
+  return $rc
 }
 
 # Can clang-14 link a libFuzzer program here (clang-14 and libclang-rt-14-dev)?
