@@ -244,22 +244,8 @@ static sp_status line_reserve(line_ws *L, int n)
             return SP_ERR_NOMEM;
         c *= 2;
     }
-    occ_pt *p = realloc(L->pt, (size_t)c * sizeof *p);
-    if (p)
-        L->pt = p;
-    pt_key *k = realloc(L->keys, (size_t)c * sizeof *k);
-    if (k)
-        L->keys = k;
-    pt_key *k2 = realloc(L->keys2, (size_t)c * sizeof *k2);
-    if (k2)
-        L->keys2 = k2;
-    occ_res *r = realloc(L->res, (size_t)c * sizeof *r);
-    if (r)
-        L->res = r;
-    occ_grp *g = realloc(L->grp, (size_t)c * sizeof *g);
-    if (g)
-        L->grp = g;
-    if (!p || !k || !k2 || !r || !g)
+    if (!(OCC_GROW(L->pt, c) && OCC_GROW(L->keys, c) && OCC_GROW(L->keys2, c) &&
+          OCC_GROW(L->res, c) && OCC_GROW(L->grp, c)))
         return SP_ERR_NOMEM;
     L->cap_pt = L->cap_grp = c;
     return SP_OK;

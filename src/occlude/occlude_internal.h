@@ -14,6 +14,8 @@
 #include "scanplane.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* The point from which an emitter is projected: (x, z), or a facet's
  * centre ((x + x2)/2, (z + z2)/2). */
@@ -161,5 +163,20 @@ typedef struct occ_counts {
 sp_status occ_lines_fast(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
                          const sp_maskset *masks, const sp_occlude_opts *o,
                          sp_pointset *out, occ_counts *c, size_t *scratch_peak);
+
+/* Grow the array `arr` (any object pointer, lvalue) to n elements with
+ * realloc: 1 on success; on failure 0 and the array as it was, so that a
+ * workspace with several arrays stays consistent until its capacity is
+ * raised. */
+#define OCC_GROW(arr, n) occ_grow_(&(arr), (size_t)(n), sizeof *(arr))
+static inline int occ_grow_(void *parr, size_t n, size_t size)
+{
+    void *old, *p;
+    memcpy(&old, parr, sizeof old);
+    if (!(p = realloc(old, n * size)))
+        return 0;
+    memcpy(parr, &p, sizeof p);
+    return 1;
+}
 
 #endif

@@ -123,25 +123,9 @@ static sp_status reserve(occ_tree *t, int n)
                 return SP_ERR_NOMEM;
             c *= 2;
         }
-        end_slot *e = realloc(s->ends, 4 * (size_t)c * sizeof *e);
-        if (e)
-            s->ends = e;
-        int *nb = realloc(s->nb, 2 * (size_t)c * sizeof *nb);
-        if (nb)
-            s->nb = nb;
-        int *ne = realloc(s->nbend, 2 * (size_t)c * sizeof *ne);
-        if (ne)
-            s->nbend = ne;
-        char *k = realloc(s->kind, (size_t)c);
-        if (k)
-            s->kind = k;
-        seq_rec *q = realloc(s->seq, (size_t)c * sizeof *q);
-        if (q)
-            s->seq = q;
-        item *it = realloc(s->items, (size_t)c * sizeof *it);
-        if (it)
-            s->items = it;
-        if (!e || !nb || !ne || !k || !q || !it)
+        if (!(OCC_GROW(s->ends, 4 * (size_t)c) && OCC_GROW(s->nb, 2 * (size_t)c) &&
+              OCC_GROW(s->nbend, 2 * (size_t)c) && OCC_GROW(s->kind, c) &&
+              OCC_GROW(s->seq, c) && OCC_GROW(s->items, c)))
             return SP_ERR_NOMEM;
         s->cap = c;
         t->cap_scratch = c;
