@@ -5,6 +5,7 @@
  * display (every line of the file, points placed anywhere) without harm.
  */
 #include "fuzz_common.h"
+#include "scanplane/facet.h"
 
 static int same_points(const sp_pointset *a, const sp_pointset *b)
 {
@@ -21,6 +22,35 @@ static int same_points(const sp_pointset *a, const sp_pointset *b)
         }
     }
     return 1;
+}
+
+/* The fringe check's bounds: a small display, and per line the leading
+ * emitters while their work (1 per point, sp_facet_piece_count per facet:
+ * up to 2^20 for a long facet reaching the hologram plane, seconds each)
+ * stays within VIEW_WORK.  Every emitter kind and value still gets there;
+ * only the count is bounded, which the reader's own limits test. */
+enum { VIEW_LINES = 8, VIEW_SAMPLES = 64, VIEW_WORK = 512 };
+
+static sp_pointset bounded_view(const sp_display *d, const sp_pointset *ps, sp_line *lines)
+{
+    sp_facet_opts o;
+    sp_facet_opts_default(&o);
+    sp_pointset view = {ps->nlines < VIEW_LINES ? ps->nlines : VIEW_LINES, lines};
+    long work = 0;
+    for (int j = 0; j < view.nlines; j++) {
+        lines[j] = ps->lines[j];
+        int n = 0;
+        while (n < lines[j].count && work < VIEW_WORK) {
+            const sp_emitter *e = &lines[j].pts[n];
+            int cost = e->kind == SP_EMIT_FACET ? sp_facet_piece_count(d, e, &o) : 1;
+            if (work + cost > VIEW_WORK)
+                break;
+            work += cost;
+            n++;
+        }
+        lines[j].count = n;
+    }
+    return view;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -55,15 +85,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     /* the fringe engine on a small display: errors are fine, harm is not */
     sp_display d;
     sp_display_default(&d);
-    d.scanplanes = ps.nlines < 1 ? 1 : ps.nlines > 8 ? 8 : ps.nlines;
-    d.samples = 64;
-    sp_pointset view = ps;
-    if (view.nlines > d.scanplanes)
-        view.nlines = d.scanplanes;
-    if (sp_pointset_count(&view) <= 2000) {
-        float frame[8 * 64];
-        sp_fringe_frame(ctx, &d, &view, frame);
-    }
+    d.samples = VIEW_SAMPLES;
+    sp_line lines[VIEW_LINES];
+    sp_pointset view = bounded_view(&d, &ps, lines);
+    d.scanplanes = view.nlines < 1 ? 1 : view.nlines;
+    float frame[VIEW_LINES * VIEW_SAMPLES];
+    sp_fringe_frame(ctx, &d, &view, frame);
     sp_pointset_free(&ps);
     return 0;
 }

@@ -6,17 +6,18 @@
 #   scripts/fuzz.sh --smoke [SECONDS]                        every target briefly (CI;
 #                                     3 s each; skipped with a message without clang-14)
 #
-# TARGET: points display scene mesh npy.  The harness runs niced, one process,
+# TARGET: points display scene mesh cloud npy.  The harness runs niced, one process,
 # seeded by fuzz/corpus/TARGET with fuzz/dict/TARGET.dict; what it learns goes
 # to fuzz-work/TARGET/corpus (never into the repository's seeds), crashes to
 # fuzz-work/TARGET/artifacts/.  Exit status non-zero on a finding.
 # Environment: SP_FUZZ_BUILD (build folder, default build-fuzz), SP_FUZZ_WORK
-# (default fuzz-work), CC (default clang-14).
+# (default fuzz-work), CC (default clang-14), ASAN_OPTIONS (default below),
+# SP_FUZZ_NICE (default 19).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${SP_FUZZ_BUILD:-build-fuzz}
 W=${SP_FUZZ_WORK:-fuzz-work}
-TARGETS="points display scene mesh npy"
+TARGETS="points display scene mesh cloud npy"
 
 build() {
   CC=${CC:-clang-14} cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Debug -DSP_FUZZ=ON >/dev/null
@@ -49,7 +50,13 @@ run() {
   local base=${SP_FUZZ_TMP:-/dev/shm} scratch rc=0
   [ -w "$base" ] || base=${TMPDIR:-/tmp}
   scratch=$(mktemp -d "$base/scanplane-fuzz-run.XXXXXX")
-  SP_FUZZ_TMP=$scratch nice -n 10 "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 \
+  # ASan's quarantine (freed memory held back to catch late uses) at 16 MiB
+  # instead of 256: the harnesses' inputs are small, and a process whose
+  # allocations cycle through 256 MiB writes to that many distinct pages;
+  # after each fork of a new guarded worker (one per crash of a library)
+  # every such page is copied on its first write, in both processes: half
+  # the executions of the display harness (docs/robustness.md "Fuzzing")
+  ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} SP_FUZZ_TMP=$scratch nice -n "${SP_FUZZ_NICE:-19}" "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 \
     -rss_limit_mb=4096 -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" \
     -artifact_prefix="$W/$t/artifacts/" -print_final_stats=1 "$@" "$corpus" \
     "fuzz/corpus/$t" $(extra_seeds "$t") || rc=$?

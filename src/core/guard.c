@@ -213,6 +213,14 @@ static void worker_setup(int fd, pid_t parent)
     signal(SIGPIPE, SIG_IGN);
     signal(SIGXCPU, SIG_DFL);
     signal(SIGALRM, SIG_DFL);
+    /* A crash in the library ends the worker at once, with its signal.
+     * Sanitizer and fuzzer builds install handlers for these, which would
+     * write a report nobody reads (stderr is /dev/null) and start the
+     * symbolizer first: about 50 ms per crash, the fuzzers' main cost on
+     * inputs that crash libfyaml. */
+    static const int crash_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP};
+    for (size_t k = 0; k < sizeof crash_signals / sizeof crash_signals[0]; k++)
+        signal(crash_signals[k], SIG_DFL);
     struct rlimit core = {0, 0};
     setrlimit(RLIMIT_CORE, &core);
     if (__sanitizer_set_death_callback)
@@ -269,7 +277,7 @@ static void worker_serve_one(int fd, const req_head *h)
         _exit(4);
     worker_cpu_limit(h->cpu_s);
     reset_peak();
-    long before = self_status_kb("VmRSS");
+    long before = rss_kb(getpid()); /* statm: cheaper than status */
     if (!GUARD_SANITIZED)
         worker_memory_limit(h->memory_mb, 1);
     sp_guard_buf out = {NULL, 0, 0, 0};

@@ -117,6 +117,9 @@ static void failures(sp_context *ctx)
     CHECK(sp_guard_call(ctx, &sp, crash_job, NULL, 0, &out) == SP_ERR_PARSE);
     CHECK_MSG(strstr(ctx->error, "thing.yaml: the test library crashed on this file"),
               "%s", ctx->error);
+    /* the worker dies of the signal itself, also in sanitizer builds (whose
+     * handlers would report, symbolize and exit 1 first) */
+    CHECK_MSG(strstr(ctx->error, "(signal 11"), "%s", ctx->error);
 
     sp_guard_spec cpu = spec(0.5, 256, 120); /* a wall limit that a loaded machine cannot hit first */
     double t0 = now();
