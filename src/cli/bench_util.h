@@ -44,6 +44,10 @@ void sp_bench_passive_wait(void);
  * the ratio two free cores would give (cmd_bench_cores.c). */
 int sp_bench_cores(sp_context *ctx, const sp_display *d, const sp_pointset *ps, float *frame,
                    int quick);
+/* Resets sc to the default scene with one empty object named name (no
+ * model, no transform, default material and surface), returned in out. */
+sp_status sp_bench_one_object(sp_context *ctx, sp_scene *sc, const char *name,
+                              sp_object **out);
 /* The shaded bunny of examples/bunny_dense.yaml (glmark2-data's bunny.obj)
  * as representation r, built in memory (cmd_bench_dense.c). */
 sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc);

@@ -21,17 +21,10 @@
 /* The scene of examples/anisotropic/sphere.yaml, built here. */
 static sp_status sphere_scene(sp_context *ctx, sp_scene *sc)
 {
-    sp_status st = sp_scene_default(ctx, sc); /* Mark I, one object */
+    sp_object *o;
+    sp_status st = sp_bench_one_object(ctx, sc, "sphere", &o);
     if (st)
         return st;
-    for (int i = 0; i < sc->nobjects; i++) {
-        sp_mesh_free(&sc->objects[i].model);
-        free(sc->objects[i].steps);
-        free(sc->objects[i].anim);
-    }
-    memset(sc->objects, 0, sizeof *sc->objects);
-    sc->nobjects = 1;
-    sc->frames = 1;
     sc->ambient = 0.25;
     sp_light *l = realloc(sc->lights, 2 * sizeof *l);
     if (!l)
@@ -40,17 +33,11 @@ static sp_status sphere_scene(sp_context *ctx, sp_scene *sc)
     sc->nlights = 2;
     l[0] = (sp_light){SP_LIGHT_POINT, {-60, 45, 60}, 0.9};
     l[1] = (sp_light){SP_LIGHT_DIRECTIONAL, {1, 0.2, 0.6}, 0.2};
-    sp_object *o = &sc->objects[0];
-    snprintf(o->name, sizeof o->name, "sphere");
-    snprintf(o->up, sizeof o->up, "y");
-    o->fit_scale = 1;
-    sp_material_default(&o->material);
     o->material.ambient = 0.1;
     o->material.diffuse = 0.3;
     o->material.specular = 2;
     o->material.shininess = 30;
     o->representation = SP_REPR_ANISOTROPIC;
-    sp_surface_default(&o->surface);
     o->steps = calloc(1, sizeof *o->steps);
     if (!o->steps)
         return sp_fail(ctx, SP_ERR_NOMEM, "bench: out of memory");

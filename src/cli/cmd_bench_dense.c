@@ -27,7 +27,8 @@ static double now_s(void)
 }
 
 /* The scene of examples/bunny_dense.yaml, built here (no file needed). */
-sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc)
+sp_status sp_bench_one_object(sp_context *ctx, sp_scene *sc, const char *name,
+                              sp_object **out)
 {
     sp_status st = sp_scene_default(ctx, sc); /* defaults: Mark I, lights */
     if (st)
@@ -40,19 +41,29 @@ sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *s
     memset(sc->objects, 0, sizeof *sc->objects);
     sc->nobjects = 1;
     sc->frames = 1;
-    sc->ambient = 0.5;
-    sc->lights[0].intensity = 0.9;
     sp_object *o = &sc->objects[0];
-    snprintf(o->name, sizeof o->name, "bunny");
-    snprintf(o->source, sizeof o->source, "%s", BUNNY_PATH);
+    snprintf(o->name, sizeof o->name, "%s", name);
     snprintf(o->up, sizeof o->up, "y");
     o->fit_scale = 1;
     sp_material_default(&o->material);
+    sp_surface_default(&o->surface);
+    *out = o;
+    return SP_OK;
+}
+
+sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc)
+{
+    sp_object *o;
+    sp_status st = sp_bench_one_object(ctx, sc, "bunny", &o);
+    if (st)
+        return st;
+    sc->ambient = 0.5;
+    sc->lights[0].intensity = 0.9;
+    snprintf(o->source, sizeof o->source, "%s", BUNNY_PATH);
     o->material.diffuse = 0.75;
     o->material.specular = 0.2;
     o->material.shininess = 15;
     o->representation = r;
-    sp_surface_default(&o->surface);
     o->steps = calloc(3, sizeof *o->steps);
     if (!o->steps)
         return sp_fail(ctx, SP_ERR_NOMEM, "bench: out of memory");

@@ -6,6 +6,7 @@
 #ifndef ANISO_UTIL_H
 #define ANISO_UTIL_H
 
+#include "dense/dense_util.h" /* du_scene: scenes from YAML text */
 #include "harness.h"
 #include "scanplane.h"
 
@@ -88,22 +89,6 @@ static inline void random_case(unsigned long long *s, int t, scene_case *c)
     c->a.lights = &c->L;
     c->a.gamma = 0.5 + 1.7 * sp_test_rand(s);
     c->a.spacing_mm = 0.05 + 0.2 * sp_test_rand(s);
-}
-
-/* Write yaml to SP_BINARY_DIR/<name>.yaml and load it; 0 on success. */
-static inline int au_scene(const char *name, const char *yaml, sp_scene *sc)
-{
-    char path[1024], rel[256];
-    snprintf(rel, sizeof rel, "%s.yaml", name);
-    sp_test_path(path, sizeof path, "SP_BINARY_DIR", rel);
-    sp_test_write(path, yaml);
-    sp_context ctx;
-    sp_context_init(&ctx);
-    ctx.quiet = 1;
-    sp_status s = sp_scene_load(&ctx, path, sc);
-    if (s)
-        fprintf(stderr, "au_scene(%s): %s\n", name, ctx.error);
-    return s ? -1 : 0;
 }
 
 #endif

@@ -91,7 +91,7 @@ static int sphere_points(const char *material, sp_pointset *ps, sp_scene *sc)
     size_t size = strlen(sphere_yaml) + strlen(material) + 1;
     char *yaml = malloc(size);
     snprintf(yaml, size, sphere_yaml, material);
-    int bad = au_scene("aniso_sphere", yaml, sc);
+    int bad = du_scene("aniso_sphere", yaml, sc);
     free(yaml);
     CHECK(bad == 0);
     if (bad)
@@ -254,7 +254,7 @@ TEST(open_surface_gives_both_sides)
         "    representation: anisotropic\n"
         "    surface: {backface_cull: false, density_per_mm: 5}\n";
     sp_scene sc;
-    if (au_scene("aniso_open", yaml, &sc))
+    if (du_scene("aniso_open", yaml, &sc))
         return;
     sp_pointset ps;
     sp_occlude_stats st;

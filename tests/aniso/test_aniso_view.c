@@ -259,7 +259,7 @@ static void plate_highlights(const char *representation, double *got, double *wa
     char yaml[1024];
     snprintf(yaml, sizeof yaml, plate_yaml, representation);
     sp_scene sc;
-    CHECK(au_scene("aniso_plate", yaml, &sc) == 0);
+    CHECK(du_scene("aniso_plate", yaml, &sc) == 0);
     sp_pointset ps;
     sp_occlude_stats st;
     CHECK(sp_occlude_scene(&ctx, &sc, NULL, 0, NULL, &ps, &st) == SP_OK);
