@@ -52,5 +52,30 @@ sp_status sp_hiro_put_lines(sp_context *ctx, FILE *f, const char *name, const sp
                             int j0, int j1, int *at);
 sp_status sp_hiro_put_tail(sp_context *ctx, FILE *f, const char *name, int at, int nlines);
 
+/* ---------------------------------------------------------------- */
+/* Fringe files band by band (the bytes of sp_encode_write)           */
+/* ---------------------------------------------------------------- */
+
+/*
+ * The files of sp_encode_write(ctx, d, frame, o, paths, n), written from
+ * the frame's rows as they are computed, band after band, so that the
+ * frame is never held: open (every check of sp_encode_check; a temporary
+ * file beside paths[0] that will hold the rows, removed from its folder at
+ * once), put each band of rows in order (rows j0 .. j0 + nrows - 1, j0 =
+ * the rows put so far: the range of the byte mapping is gathered, the rows
+ * go to the temporary file), finish after the last row (the files and
+ * sidecars, all or none, one commit group inside the caller's), free
+ * (always; before finish it writes nothing).  Memory: one band of rows and
+ * its levels (and with clip_percentile > 0 a few 512 KiB histograms),
+ * whatever the frame's size.  The files are those of sp_encode_write byte
+ * for byte (tests/stream/test_stream_encode.c).
+ */
+typedef struct sp_encode_stream sp_encode_stream;
+sp_status sp_encode_stream_open(sp_context *ctx, const sp_display *d, const sp_encode_opts *o,
+                                const char *const *paths, int n, sp_encode_stream **es);
+sp_status sp_encode_stream_put(sp_encode_stream *es, int j0, int nrows, const float *rows);
+sp_status sp_encode_stream_finish(sp_encode_stream *es);
+void sp_encode_stream_free(sp_encode_stream *es);
+
 SP_END_DECLS
 #endif

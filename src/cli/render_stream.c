@@ -5,22 +5,20 @@
  * the scene's points (the seed's "temporally local" design, section 5.2.6;
  * docs/mpi.md "Streaming").  Per band: occlusion of its scanplanes alone
  * (sp_occlude_opts.scanplane_first / count), its lines of the point file,
- * its fringe rows (sp_fringe_rows) into the frame's spill, a mapped
- * temporary file; the .npy, .png and .raw are written at the end from the
- * spill (sp_encode_write: the whole frame's byte mapping).  Every file has
- * the bytes of the whole-frame render.
+ * its fringe rows (sp_fringe_rows) into one band buffer, handed to the
+ * band-by-band encoder (sp_encode_stream_put: the range of the byte
+ * mapping gathered, the rows spilled to a temporary file); after the last
+ * band the .npy, .png and .raw are written from the spill band by band
+ * (sp_encode_stream_finish).  Every file has the bytes of the whole-frame
+ * render.
  */
-#define _DEFAULT_SOURCE /* madvise */
 #include "cli/cli.h"
 #include "cli/render_report.h"
+#include "scanplane/stream.h"
 
-#include <errno.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 /* Sums, but a peak stays a peak. */
 static void add_stats(sp_occlude_stats *t, const sp_occlude_stats *b)
@@ -52,56 +50,6 @@ static int fringe_paths(const char *stem, const char *formats, char paths[][4200
     return n;
 }
 
-/* The frame's rows on disk: an unnamed temporary file beside the frame's
- * files, mapped.  Written band by band (each band's pages released to the
- * kernel once written: the page cache, not the process, holds them), read
- * back by the encoders. */
-typedef struct spill {
-    float *rows;
-    size_t bytes;
-} spill;
-
-static sp_status spill_open(sp_context *ctx, spill *sp, const char *stem, size_t bytes)
-{
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.spill.XXXXXX", stem);
-    memset(sp, 0, sizeof *sp);
-    int fd = mkstemp(tmp);
-    if (fd < 0)
-        return sp_fail(ctx, SP_ERR_IO, "%s: cannot create a temporary file: %s", tmp,
-                       strerror(errno));
-    unlink(tmp);
-    if (ftruncate(fd, (off_t)bytes)) {
-        close(fd);
-        return sp_fail(ctx, SP_ERR_IO, "%s: no room for the frame's %zu bytes: %s", tmp,
-                       bytes, strerror(errno));
-    }
-    void *m = mmap(NULL, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-    close(fd);
-    if (m == MAP_FAILED)
-        return sp_fail(ctx, SP_ERR_NOMEM, "cannot map the frame's temporary file: %s",
-                       strerror(errno));
-    sp->rows = m;
-    sp->bytes = bytes;
-    return SP_OK;
-}
-
-/* Written pages go to the page cache; the process keeps none of them. */
-static void spill_release(float *rows, size_t bytes)
-{
-    long page = sysconf(_SC_PAGESIZE);
-    uintptr_t a = (uintptr_t)rows, lo = a & ~(uintptr_t)(page - 1);
-    msync((void *)lo, bytes + (a - lo), MS_ASYNC);
-    madvise((void *)lo, bytes + (a - lo), MADV_DONTNEED);
-}
-
-static void spill_close(spill *sp)
-{
-    if (sp->rows)
-        munmap(sp->rows, sp->bytes);
-    sp->rows = NULL;
-}
-
 typedef struct band_run {
     sp_context *ctx;
     const sp_scene *sc;
@@ -110,12 +58,13 @@ typedef struct band_run {
     int frame;
     FILE *hiro;
     const char *hiro_name;
-    float *frame_rows; /* the spill, mapped: d->scanplanes rows */
-    int at;            /* the point file's reader position (sp_hiro_put_lines) */
+    float *rows;          /* one band's fringe rows                         */
+    sp_encode_stream *es; /* the fringe files, band by band (NULL: none)    */
+    int at;               /* the point file's reader position (sp_hiro_put_lines) */
 } band_run;
 
-/* Lines j0 .. j0 + k - 1: points, point-file lines, fringe rows; the band's
- * pages of the spill are handed back to the kernel once written. */
+/* Lines j0 .. j0 + k - 1: points, point-file lines, fringe rows, handed to
+ * the encoder (which keeps their range and spills them). */
 static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
 {
     sp_occlude_opts ob = *b->o;
@@ -129,12 +78,11 @@ static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
         return s;
     add_stats(st, &bst);
     s = sp_hiro_put_lines(b->ctx, b->hiro, b->hiro_name, &ps, j0, j0 + k - 1, &b->at);
-    float *rows = b->frame_rows + (size_t)j0 * (size_t)b->d->samples;
     if (!s)
-        s = sp_fringe_rows(b->ctx, b->d, &ps, j0, k, rows);
+        s = sp_fringe_rows(b->ctx, b->d, &ps, j0, k, b->rows);
     sp_pointset_free(&ps);
-    if (!s)
-        spill_release(rows, (size_t)k * (size_t)b->d->samples * sizeof *rows);
+    if (!s && b->es)
+        s = sp_encode_stream_put(b->es, j0, k, b->rows);
     return s;
 }
 
@@ -149,16 +97,18 @@ sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_d
         pp[i] = paths[i];
     snprintf(hiro, sizeof hiro, "%s.hiro", stem);
     int band = sp_stream_band_lines(d);
-    size_t bytes = (size_t)d->scanplanes * (size_t)d->samples * sizeof(float);
-    band_run b = {ctx, sc, d, o, frame, NULL, hiro, NULL, -1};
-    spill sp;
-    sp_status s = spill_open(ctx, &sp, stem, bytes);
-    if (s)
-        return s;
-    b.frame_rows = sp.rows;
+    band_run b = {ctx, sc, d, o, frame, NULL, hiro, NULL, NULL, -1};
+    sp_status s = SP_OK;
+    if (!(b.rows = malloc((size_t)band * (size_t)d->samples * sizeof *b.rows)))
+        return sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a band of %d lines", band);
+    if (n > 0)
+        s = sp_encode_stream_open(ctx, d, NULL, pp, n, &b.es);
     sp_atomic_file hf;
-    if ((s = sp_atomic_open(ctx, &hf, hiro))) {
-        spill_close(&sp);
+    if (!s)
+        s = sp_atomic_open(ctx, &hf, hiro);
+    if (s) {
+        sp_encode_stream_free(b.es);
+        free(b.rows);
         return s;
     }
     b.hiro = hf.f;
@@ -169,13 +119,14 @@ sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_d
         sp_progress(ctx, "band", (double)j0 / d->scanplanes);
         s = one_band(&b, j0, k, st);
     }
+    free(b.rows);
     if (!s)
         s = sp_hiro_put_tail(ctx, hf.f, hiro, b.at, d->scanplanes);
     sp_status h = sp_atomic_close(ctx, &hf, !s);
     s = s ? s : h;
-    /* the encoders read the frame back from the spill's pages */
-    if (!s && n > 0)
-        s = sp_encode_write(ctx, d, b.frame_rows, NULL, pp, n);
-    spill_close(&sp);
+    /* the files from the spill, band by band: the whole frame's byte mapping */
+    if (!s && b.es)
+        s = sp_encode_stream_finish(b.es);
+    sp_encode_stream_free(b.es);
     return s;
 }

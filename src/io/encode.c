@@ -60,14 +60,14 @@ double sp_decode_level(unsigned level, double lo, double hi, unsigned maxv)
  * second histogram of the low 16 bits inside it the key itself.  Each pass
  * is split over the threads (a histogram each, summed).
  */
-static uint32_t sort_key(float v)
+uint32_t sp_enc_sort_key(float v)
 {
     uint32_t u;
     memcpy(&u, &v, sizeof u);
     return u & 0x80000000u ? ~u : u | 0x80000000u;
 }
 
-static float key_value(uint32_t k)
+float sp_enc_key_value(uint32_t k)
 {
     uint32_t u = k & 0x80000000u ? k & 0x7fffffffu : ~k;
     float v;
@@ -75,31 +75,30 @@ static float key_value(uint32_t k)
     return v;
 }
 
-enum { RADIX = 1 << 16 };
 
 /* hist[b] += number of keys with (key >> shift) & 0xffff == b, among those
  * whose top 16 bits equal `top` (shift 0) or all (shift 16). */
-static int histogram(const float *v, size_t n, int shift, uint32_t top, size_t *hist,
+int sp_enc_histogram(const float *v, size_t n, int shift, uint32_t top, size_t *hist,
                      int threads)
 {
     int nomem = 0;
-    memset(hist, 0, RADIX * sizeof *hist);
+    memset(hist, 0, SP_ENC_RADIX * sizeof *hist);
 #pragma omp parallel num_threads(threads)
     {
-        size_t *h = calloc(RADIX, sizeof *h);
+        size_t *h = calloc(SP_ENC_RADIX, sizeof *h);
         if (!h) {
 #pragma omp atomic write
             nomem = 1;
         }
 #pragma omp for schedule(static)
         for (size_t i = 0; i < n; i++) {
-            uint32_t k = sort_key(v[i]);
+            uint32_t k = sp_enc_sort_key(v[i]);
             if (h && (shift || k >> 16 == top))
                 h[(k >> shift) & 0xffffu]++;
         }
 #pragma omp critical
         if (h)
-            for (int b = 0; b < RADIX; b++)
+            for (int b = 0; b < SP_ENC_RADIX; b++)
                 hist[b] += h[b];
         free(h);
     }
@@ -107,10 +106,10 @@ static int histogram(const float *v, size_t n, int shift, uint32_t top, size_t *
 }
 
 /* The bucket holding rank *k (0-based) of hist; *k becomes the rank in it. */
-static uint32_t find_bucket(const size_t *hist, size_t *k)
+uint32_t sp_enc_find_bucket(const size_t *hist, size_t *k)
 {
     uint32_t b = 0;
-    while (b < RADIX - 1 && *k >= hist[b])
+    while (b < SP_ENC_RADIX - 1 && *k >= hist[b])
         *k -= hist[b++];
     return b;
 }
@@ -118,13 +117,13 @@ static uint32_t find_bucket(const size_t *hist, size_t *k)
 /* The k-th smallest of v[0..n-1] (0-based, k < n). */
 static int kth(const float *v, size_t n, size_t k, size_t *hist, int threads, double *out)
 {
-    if (histogram(v, n, 16, 0, hist, threads))
+    if (sp_enc_histogram(v, n, 16, 0, hist, threads))
         return -1;
-    uint32_t top = find_bucket(hist, &k);
-    if (histogram(v, n, 0, top, hist, threads))
+    uint32_t top = sp_enc_find_bucket(hist, &k);
+    if (sp_enc_histogram(v, n, 0, top, hist, threads))
         return -1;
-    uint32_t low = find_bucket(hist, &k);
-    *out = key_value(top << 16 | low);
+    uint32_t low = sp_enc_find_bucket(hist, &k);
+    *out = sp_enc_key_value(top << 16 | low);
     return 0;
 }
 
@@ -176,7 +175,7 @@ sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
         *hi = mx;
         return SP_OK;
     }
-    size_t *hist = malloc(RADIX * sizeof *hist);
+    size_t *hist = malloc(SP_ENC_RADIX * sizeof *hist);
     int failed = !hist || percentile(frame, n, clip_percentile, hist, threads, lo) ||
                  percentile(frame, n, 100.0 - clip_percentile, hist, threads, hi);
     free(hist);
@@ -190,8 +189,8 @@ sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
  * the same levels), on the context's threads: out[i] for 8 bits, the
  * big-endian pair out[2i], out[2i+1] for 16 (the PNG byte order).
  */
-static void frame_levels(const float *frame, size_t n, double lo, double hi, int bits,
-                         int threads, unsigned char *out)
+void sp_enc_levels(const float *frame, size_t n, double lo, double hi, int bits, int threads,
+                   unsigned char *out)
 {
     const double maxv = bits == 16 ? 65535.0 : 255.0, span = hi - lo;
     const int flat = !(hi > lo);
@@ -211,7 +210,6 @@ static void frame_levels(const float *frame, size_t n, double lo, double hi, int
 
 /* ---- paths ------------------------------------------------------------ */
 
-typedef enum { ENC_NONE, ENC_NPY, ENC_PNG, ENC_RAW } enc_kind;
 
 static const char *base_name(const char *path)
 {
@@ -227,18 +225,18 @@ static const char *ext_dot(const char *path)
     return dot && dot != b ? dot : NULL;
 }
 
-static enc_kind kind_of(const char *path)
+sp_enc_kind sp_enc_kind_of(const char *path)
 {
     const char *e = ext_dot(path);
     if (!e)
-        return ENC_NONE;
+        return SP_ENC_NONE;
     if (!strcasecmp(e, ".npy"))
-        return ENC_NPY;
+        return SP_ENC_NPY;
     if (!strcasecmp(e, ".png"))
-        return ENC_PNG;
+        return SP_ENC_PNG;
     if (!strcasecmp(e, ".raw"))
-        return ENC_RAW;
-    return ENC_NONE;
+        return SP_ENC_RAW;
+    return SP_ENC_NONE;
 }
 
 static int sidecar_path(const char *path, char *out, size_t n)
@@ -248,9 +246,9 @@ static int sidecar_path(const char *path, char *out, size_t n)
     return snprintf(out, n, "%.*s.json", (int)stem, path) < (int)n ? 0 : -1;
 }
 
-static const char *enc_name(enc_kind k, int bits)
+static const char *enc_name(sp_enc_kind k, int bits)
 {
-    return k == ENC_NPY ? "npy" : k == ENC_RAW ? "raw8" : bits == 16 ? "png16" : "png8";
+    return k == SP_ENC_NPY ? "npy" : k == SP_ENC_RAW ? "raw8" : bits == 16 ? "png16" : "png8";
 }
 
 /* ---- writers ---------------------------------------------------------- */
@@ -261,7 +259,7 @@ static sp_status write_raw(sp_context *ctx, const char *path, const float *frame
     unsigned char *levels = malloc(n);
     if (!levels)
         return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
-    frame_levels(frame, n, lo, hi, 8, sp_context_threads(ctx), levels);
+    sp_enc_levels(frame, n, lo, hi, 8, sp_context_threads(ctx), levels);
     sp_atomic_file a;
     sp_status s = sp_atomic_open(ctx, &a, path);
     if (!s && fwrite(levels, 1, n, a.f) != n) {
@@ -312,34 +310,44 @@ static void display_pairs(const sp_display *d, kv_list *kv)
     free(buf);
 }
 
+void sp_enc_png_text(const sp_display *d, double lo, double hi, int bits, sp_enc_text *t)
+{
+    kv_list kv;
+    display_pairs(d, &kv);
+    enum { FIXED = 5 };
+    snprintf(t->lo, sizeof t->lo, "%.17g", lo);
+    snprintf(t->hi, sizeof t->hi, "%.17g", hi);
+    t->keys[0] = "Software", t->values[0] = "scanplane";
+    t->keys[1] = "scanplane:format", t->values[1] = "scanplane-fringe 1";
+    t->keys[2] = "scanplane:encoding", t->values[2] = enc_name(SP_ENC_PNG, bits);
+    t->keys[3] = "scanplane:lo", t->values[3] = t->lo;
+    t->keys[4] = "scanplane:hi", t->values[4] = t->hi;
+    for (int i = 0; i < kv.n; i++) {
+        snprintf(t->key_buf[i], sizeof t->key_buf[i], "scanplane:display:%s", kv.keys[i]);
+        snprintf(t->value_buf[i], sizeof t->value_buf[i], "%s", kv.values[i]);
+        t->keys[FIXED + i] = t->key_buf[i];
+        t->values[FIXED + i] = t->value_buf[i];
+    }
+    t->n = FIXED + kv.n;
+}
+
 static sp_status write_png(sp_context *ctx, const sp_display *d, const char *path,
                            const float *frame, size_t n, double lo, double hi, int bits)
 {
     unsigned char *levels = malloc(n * (size_t)(bits / 8));
-    if (!levels)
+    sp_enc_text *t = malloc(sizeof *t);
+    if (!levels || !t) {
+        free(levels);
+        free(t);
         return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
-    int threads = sp_context_threads(ctx);
-    frame_levels(frame, n, lo, hi, bits, threads, levels);
-    kv_list kv;
-    display_pairs(d, &kv);
-    enum { FIXED = 5 };
-    char keybuf[24][80], lo_s[40], hi_s[40];
-    const char *keys[FIXED + 24], *vals[FIXED + 24];
-    snprintf(lo_s, sizeof lo_s, "%.17g", lo);
-    snprintf(hi_s, sizeof hi_s, "%.17g", hi);
-    keys[0] = "Software", vals[0] = "scanplane";
-    keys[1] = "scanplane:format", vals[1] = "scanplane-fringe 1";
-    keys[2] = "scanplane:encoding", vals[2] = enc_name(ENC_PNG, bits);
-    keys[3] = "scanplane:lo", vals[3] = lo_s;
-    keys[4] = "scanplane:hi", vals[4] = hi_s;
-    for (int i = 0; i < kv.n; i++) {
-        snprintf(keybuf[i], sizeof keybuf[i], "scanplane:display:%s", kv.keys[i]);
-        keys[FIXED + i] = keybuf[i];
-        vals[FIXED + i] = kv.values[i];
     }
+    int threads = sp_context_threads(ctx);
+    sp_enc_levels(frame, n, lo, hi, bits, threads, levels);
+    sp_enc_png_text(d, lo, hi, bits, t);
     sp_status s = sp_png_write_levels(ctx, path, levels, d->scanplanes, d->samples, bits,
-                                      keys, vals, FIXED + kv.n, threads);
+                                      t->keys, t->values, t->n, threads);
     free(levels);
+    free(t);
     return s;
 }
 
@@ -464,12 +472,29 @@ static sp_status write_sidecar(sp_context *ctx, const sp_display *d, const char 
         fprintf(f, "%s\n    ", first ? "" : ",");
         json_string(f, base_name(paths[i]));
         fprintf(f, ": {\"encoding\": \"%s\", \"lo\": %.17g, \"hi\": %.17g}",
-                enc_name(kind_of(paths[i]), bits), lo, hi);
+                enc_name(sp_enc_kind_of(paths[i]), bits), lo, hi);
         first = 0;
     }
     keep_old_entries(f, d, side, paths, n, &first);
     fprintf(f, "\n  }\n}\n");
     return sp_atomic_close(ctx, &a, 1);
+}
+
+sp_status sp_enc_sidecars(sp_context *ctx, const sp_display *d, const char *const *paths,
+                          int n, int bits, double lo, double hi)
+{
+    /* One sidecar per distinct stem, written once. */
+    sp_status s = SP_OK;
+    for (int i = 0; i < n && !s; i++) {
+        char side[4096], prev[4096];
+        int seen = 0;
+        sidecar_path(paths[i], side, sizeof side);
+        for (int k = 0; k < i && !seen; k++)
+            seen = !sidecar_path(paths[k], prev, sizeof prev) && !strcmp(prev, side);
+        if (!seen)
+            s = write_sidecar(ctx, d, side, paths, n, bits, lo, hi);
+    }
+    return s;
 }
 
 static sp_status check_outputs(sp_context *ctx, const char *const *paths, int n)
@@ -478,7 +503,7 @@ static sp_status check_outputs(sp_context *ctx, const char *const *paths, int n)
         return sp_fail(ctx, SP_ERR_INVALID, "encode: no output path");
     for (int i = 0; i < n; i++) {
         char side[4096];
-        if (!paths[i] || kind_of(paths[i]) == ENC_NONE)
+        if (!paths[i] || sp_enc_kind_of(paths[i]) == SP_ENC_NONE)
             return sp_fail(ctx, SP_ERR_INVALID,
                            "%s: unknown output format (use .npy, .png or .raw)",
                            paths[i] ? paths[i] : "(null)");
@@ -536,7 +561,7 @@ sp_status sp_encode_check(sp_context *ctx, const sp_display *d, const sp_encode_
     if (!d || d->scanplanes < 1 || d->samples < 1)
         return sp_fail(ctx, SP_ERR_INVALID, "encode: display has no samples");
     for (int i = 0; i < n; i++)
-        if (kind_of(paths[i]) == ENC_PNG &&
+        if (sp_enc_kind_of(paths[i]) == SP_ENC_PNG &&
             (d->samples > SP_PNG_MAX_SIDE || d->scanplanes > SP_PNG_MAX_SIDE))
             return sp_fail(ctx, SP_ERR_RANGE,
                            "%s: a PNG holds at most %d columns and rows, but the display has "
@@ -564,11 +589,11 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *fra
         return s;
     for (int i = 0; i < n && !s; i++) {
         sp_progress(ctx, "encode", (double)i / n);
-        switch (kind_of(paths[i])) {
-        case ENC_NPY:
+        switch (sp_enc_kind_of(paths[i])) {
+        case SP_ENC_NPY:
             s = sp_npy_write_f32(ctx, paths[i], frame, d->scanplanes, d->samples);
             break;
-        case ENC_PNG:
+        case SP_ENC_PNG:
             s = write_png(ctx, d, paths[i], frame, count, lo, hi, o->png_bits);
             break;
         default:
@@ -576,16 +601,8 @@ sp_status sp_encode_write(sp_context *ctx, const sp_display *d, const float *fra
             break;
         }
     }
-    /* One sidecar per distinct stem, written once. */
-    for (int i = 0; i < n && !s; i++) {
-        char side[4096], prev[4096];
-        int seen = 0;
-        sidecar_path(paths[i], side, sizeof side);
-        for (int k = 0; k < i && !seen; k++)
-            seen = !sidecar_path(paths[k], prev, sizeof prev) && !strcmp(prev, side);
-        if (!seen)
-            s = write_sidecar(ctx, d, side, paths, n, o->png_bits, lo, hi);
-    }
+    if (!s)
+        s = sp_enc_sidecars(ctx, d, paths, n, o->png_bits, lo, hi);
     sp_status c = sp_commit_end(ctx, s == SP_OK);
     if (!s && !c)
         sp_progress(ctx, "encode", 1.0);
@@ -635,7 +652,7 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
     else if (!entry || !fy_node_is_mapping(entry))
         s = sp_fail(ctx, SP_ERR_PARSE, "%s: no entry for '%s' under \"files\"", side,
                     base_name(path));
-    if (s && !fs && kind_of(path) != ENC_RAW) {
+    if (s && !fs && sp_enc_kind_of(path) != SP_ENC_RAW) {
         /* Not a fringe sidecar but perhaps a plain display file beside the
          * fringe (a .npy needs no mapping, a PNG has its text chunks): it
          * gives the display.  A fringe sidecar without an entry for this file
@@ -782,15 +799,15 @@ sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *
 {
     *frame = NULL;
     sp_display_default(d);
-    enc_kind k = kind_of(path);
-    if (k == ENC_NONE)
+    sp_enc_kind k = sp_enc_kind_of(path);
+    if (k == SP_ENC_NONE)
         return sp_fail(ctx, SP_ERR_INVALID,
                        "%s: unknown fringe file format (use .npy, .png or .raw)", path);
     file_info fi;
     sp_status s = read_sidecar(ctx, path, d, &fi);
     if (s)
         return s;
-    if (k == ENC_NPY) {
+    if (k == SP_ENC_NPY) {
         if (fi.have && strcmp(fi.encoding, "npy"))
             return sp_fail(ctx, SP_ERR_PARSE, "%s: sidecar says encoding '%s', expected npy",
                            path, fi.encoding);
@@ -805,7 +822,7 @@ sp_status sp_fringe_read(sp_context *ctx, const char *path, float **frame, int *
             s = check_shape(ctx, path, d, *rows, *cols);
         if (!s)
             s = check_finite_frame(ctx, path, *frame, *rows, *cols);
-    } else if (k == ENC_PNG) {
+    } else if (k == SP_ENC_PNG) {
         s = read_png_frame(ctx, path, d, &fi, frame, rows, cols);
     } else {
         s = read_raw_frame(ctx, path, d, &fi, frame);

@@ -12,7 +12,7 @@
  * Reading is strict: dtype '<f4' or '<f8', fortran_order False, a 2-D
  * shape, and a file size that matches the header exactly.
  */
-#include "scanplane.h"
+#include "io/io_internal.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -39,11 +39,10 @@ static void swap_bytes(unsigned char *p, size_t width, size_t n)
         }
 }
 
-static sp_status write_npy_rows(FILE *f, const float *data, int rows, int cols)
+int sp_npy_put_values(FILE *f, const float *data, size_t total)
 {
     const size_t chunk = 4096;
     float buf[4096];
-    size_t total = (size_t)rows * (size_t)cols;
     int swap = !host_is_little_endian();
     for (size_t at = 0; at < total; at += chunk) {
         size_t n = total - at < chunk ? total - at : chunk;
@@ -51,19 +50,13 @@ static sp_status write_npy_rows(FILE *f, const float *data, int rows, int cols)
         if (swap)
             swap_bytes((unsigned char *)buf, 4, n);
         if (fwrite(buf, sizeof *buf, n, f) != n)
-            return SP_ERR_IO;
+            return 0;
     }
-    return SP_OK;
+    return 1;
 }
 
-/* A rows x cols array of `descr` ('<f4': one float per element, '<c8':
- * two, real then imaginary) from `per` floats per element. */
-static sp_status write_npy(sp_context *ctx, const char *path, const char *descr, int per,
-                           const float *data, int rows, int cols)
+int sp_npy_put_header(FILE *f, const char *descr, int rows, int cols)
 {
-    if (rows < 1 || cols < 1 || !data)
-        return sp_fail(ctx, SP_ERR_INVALID, "%s: npy needs rows, cols >= 1 (got %d x %d)",
-                       path, rows, cols);
     char dict[160];
     int n = snprintf(dict, sizeof dict,
                      "{'descr': '%s', 'fortran_order': False, 'shape': (%d, %d), }", descr,
@@ -74,15 +67,26 @@ static sp_status write_npy(sp_context *ctx, const char *path, const char *descr,
     int hlen = n + pad + 1;
     unsigned char pre[10] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0,
                              (unsigned char)(hlen & 0xff), (unsigned char)(hlen >> 8)};
+    int ok = fwrite(pre, 1, 10, f) == 10 && fwrite(dict, 1, (size_t)n, f) == (size_t)n;
+    for (int i = 0; ok && i < pad; i++)
+        ok = fputc(' ', f) != EOF;
+    return ok && fputc('\n', f) != EOF;
+}
+
+/* A rows x cols array of `descr` ('<f4': one float per element, '<c8':
+ * two, real then imaginary) from `per` floats per element. */
+static sp_status write_npy(sp_context *ctx, const char *path, const char *descr, int per,
+                           const float *data, int rows, int cols)
+{
+    if (rows < 1 || cols < 1 || !data)
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: npy needs rows, cols >= 1 (got %d x %d)",
+                       path, rows, cols);
     sp_atomic_file a;
     sp_status s = sp_atomic_open(ctx, &a, path);
     if (s)
         return s;
-    int ok = fwrite(pre, 1, 10, a.f) == 10 && fwrite(dict, 1, (size_t)n, a.f) == (size_t)n;
-    for (int i = 0; ok && i < pad; i++)
-        ok = fputc(' ', a.f) != EOF;
-    ok = ok && fputc('\n', a.f) != EOF;
-    ok = ok && write_npy_rows(a.f, data, rows, per * cols) == SP_OK;
+    int ok = sp_npy_put_header(a.f, descr, rows, cols) &&
+             sp_npy_put_values(a.f, data, (size_t)rows * (size_t)per * (size_t)cols);
     if (!ok) {
         sp_atomic_close(ctx, &a, 0);
         return sp_fail(ctx, SP_ERR_IO, "%s: write failed: %s", path, strerror(errno));

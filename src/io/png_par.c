@@ -14,6 +14,11 @@
  *     combined from the bands' (adler32_combine), as pigz does;
  *   - chunks: signature, IHDR, tEXt (one per key), IDAT (at most 1 MiB
  *     each), IEND, each with its CRC-32.
+ * The file is written as the rows arrive (sp_png_stream_*, io_internal.h):
+ * the rows of whole bands at a time, each lot deflated on the threads and
+ * appended, so that a frame can be encoded band by band (render --stream,
+ * encode_stream.c) into the bytes of the one-call writer
+ * (sp_png_write_levels = open, all rows, close).
  * References: PNG (ISO/IEC 15948, W3C REC-PNG), RFC 1950 (zlib), RFC 1951
  * (deflate).
  */
@@ -94,43 +99,22 @@ static void deflate_band(band *b, const unsigned char *levels, size_t rowbytes, 
     free(in);
 }
 
-/* The zlib stream of all bands into f as IDAT chunks. */
-static int write_idat(FILE *f, const band *bands, int nb)
+/* Append n compressed bytes to the pending IDAT data, writing each full
+ * chunk of IDAT_MAX bytes as it fills. */
+static int idat_put(sp_png_stream *p, const unsigned char *data, size_t n)
 {
-    unsigned char *buf = malloc(IDAT_MAX);
-    if (!buf)
-        return 0;
-    size_t used = 0;
-    int ok = 1;
-    uLong adler = adler32(0L, Z_NULL, 0);
-    buf[used++] = 0x78; /* CMF: deflate, 32 KiB window */
-    buf[used++] = 0x01; /* FLG: (0x78 * 256 + 0x01) % 31 == 0, fastest */
-    for (int b = 0; b < nb && ok; b++) {
-        adler = adler32_combine(adler, bands[b].adler, (z_off_t)bands[b].nin);
-        for (size_t at = 0; at < bands[b].nout && ok;) {
-            size_t take = bands[b].nout - at < IDAT_MAX - used ? bands[b].nout - at
-                                                                : IDAT_MAX - used;
-            memcpy(buf + used, bands[b].out + at, take);
-            used += take;
-            at += take;
-            if (used == IDAT_MAX) {
-                ok = put_chunk(f, "IDAT", buf, used);
-                used = 0;
-            }
+    for (size_t at = 0; at < n;) {
+        size_t take = n - at < IDAT_MAX - p->used ? n - at : IDAT_MAX - p->used;
+        memcpy(p->idat + p->used, data + at, take);
+        p->used += take;
+        at += take;
+        if (p->used == IDAT_MAX) {
+            if (!put_chunk(p->a.f, "IDAT", p->idat, p->used))
+                return 0;
+            p->used = 0;
         }
     }
-    unsigned char a[4];
-    put32(a, (uint32_t)adler);
-    for (int i = 0; i < 4 && ok; i++) {
-        if (used == IDAT_MAX) {
-            ok = put_chunk(f, "IDAT", buf, used);
-            used = 0;
-        }
-        buf[used++] = a[i];
-    }
-    ok = ok && put_chunk(f, "IDAT", buf, used);
-    free(buf);
-    return ok;
+    return 1;
 }
 
 static int write_text(FILE *f, const char *key, const char *value)
@@ -147,12 +131,13 @@ static int write_text(FILE *f, const char *key, const char *value)
     return ok;
 }
 
-sp_status sp_png_write_levels(sp_context *ctx, const char *path, const unsigned char *levels,
-                              int rows, int cols, int bits, const char *const *keys,
-                              const char *const *values, int ntext, int threads)
+sp_status sp_png_stream_open(sp_context *ctx, sp_png_stream *p, const char *path, int rows,
+                             int cols, int bits, const char *const *keys,
+                             const char *const *values, int ntext, int threads)
 {
+    memset(p, 0, sizeof *p);
     if (rows < 1 || cols < 1 || cols > (1 << 24) || rows > (1 << 24) ||
-        (bits != 8 && bits != 16) || !levels)
+        (bits != 8 && bits != 16))
         return sp_fail(ctx, SP_ERR_INVALID, "%s: PNG size %d x %d, %d bits out of range",
                        path, rows, cols, bits);
     for (int i = 0; i < ntext; i++) {
@@ -161,51 +146,127 @@ sp_status sp_png_write_levels(sp_context *ctx, const char *path, const unsigned 
             return sp_fail(ctx, SP_ERR_INVALID, "%s: PNG text key %d must be 1..79 chars",
                            path, i);
     }
+    p->rows = rows;
+    p->cols = cols;
+    p->bits = bits;
+    p->threads = threads > 0 ? threads : 1;
+    p->rowbytes = (size_t)cols * (bits == 16 ? 2 : 1);
+    p->per = sp_png_band_rows(cols, bits);
+    p->adler = adler32(0L, Z_NULL, 0);
+    if (!(p->idat = malloc(IDAT_MAX)))
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
+    sp_status s = sp_atomic_open(ctx, &p->a, path);
+    if (s) {
+        free(p->idat);
+        p->idat = NULL;
+        return s;
+    }
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char ihdr[13];
+    put32(ihdr, (uint32_t)cols);
+    put32(ihdr + 4, (uint32_t)rows);
+    ihdr[8] = (unsigned char)bits;
+    ihdr[9] = 0;  /* greyscale */
+    ihdr[10] = 0; /* deflate */
+    ihdr[11] = 0; /* adaptive filtering (per-row filter bytes) */
+    ihdr[12] = 0; /* no interlace */
+    int ok = fwrite(sig, 1, 8, p->a.f) == 8 && put_chunk(p->a.f, "IHDR", ihdr, 13);
+    for (int i = 0; i < ntext && ok; i++)
+        ok = write_text(p->a.f, keys[i], values[i]);
+    p->idat[p->used++] = 0x78; /* CMF: deflate, 32 KiB window */
+    p->idat[p->used++] = 0x01; /* FLG: (0x78 * 256 + 0x01) % 31 == 0, fastest */
+    p->ok = ok;
+    if (!ok) {
+        sp_atomic_close(ctx, &p->a, 0);
+        free(p->idat);
+        p->idat = NULL;
+        return sp_fail(ctx, SP_ERR_IO, "%s: PNG write failed: %s", path, strerror(errno));
+    }
+    return SP_OK;
+}
+
+int sp_png_band_rows(int cols, int bits)
+{
     size_t rowbytes = (size_t)cols * (bits == 16 ? 2 : 1);
     int per = (int)(BAND_BYTES / (rowbytes + 1));
-    per = per < 1 ? 1 : per;
-    int nb = (rows + per - 1) / per;
+    return per < 1 ? 1 : per;
+}
+
+sp_status sp_png_stream_rows(sp_context *ctx, sp_png_stream *p, const unsigned char *levels,
+                             int nrows)
+{
+    const char *path = p->a.path;
+    if (nrows < 1 || p->next + nrows > p->rows ||
+        (nrows % p->per && p->next + nrows != p->rows))
+        return sp_fail(ctx, SP_ERR_INVALID,
+                       "%s: PNG rows %d..%d: not whole bands of %d rows within %d rows", path,
+                       p->next, p->next + nrows - 1, p->per, p->rows);
+    int nb = (nrows + p->per - 1) / p->per;
     band *bands = calloc((size_t)nb, sizeof *bands);
     if (!bands)
         return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory", path);
     for (int b = 0; b < nb; b++) {
-        bands[b].r0 = b * per;
-        bands[b].r1 = b * per + per < rows ? b * per + per : rows;
+        bands[b].r0 = b * p->per;
+        bands[b].r1 = b * p->per + p->per < nrows ? b * p->per + p->per : nrows;
     }
-    int failed = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1) \
-    reduction(| : failed)
+    int failed = 0, end = p->next + nrows == p->rows;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(p->threads) reduction(| : failed)
     for (int b = 0; b < nb; b++) {
-        deflate_band(&bands[b], levels, rowbytes, bits / 8, b == nb - 1);
+        deflate_band(&bands[b], levels, p->rowbytes, p->bits / 8, end && b == nb - 1);
         failed |= bands[b].failed;
     }
-    sp_status s = SP_OK;
-    sp_atomic_file a;
-    if (failed)
-        s = sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory compressing the PNG", path);
-    else if (!(s = sp_atomic_open(ctx, &a, path))) {
-        static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-        unsigned char ihdr[13];
-        put32(ihdr, (uint32_t)cols);
-        put32(ihdr + 4, (uint32_t)rows);
-        ihdr[8] = (unsigned char)bits;
-        ihdr[9] = 0;  /* greyscale */
-        ihdr[10] = 0; /* deflate */
-        ihdr[11] = 0; /* adaptive filtering (per-row filter bytes) */
-        ihdr[12] = 0; /* no interlace */
-        int ok = fwrite(sig, 1, 8, a.f) == 8 && put_chunk(a.f, "IHDR", ihdr, 13);
-        for (int i = 0; i < ntext && ok; i++)
-            ok = write_text(a.f, keys[i], values[i]);
-        ok = ok && write_idat(a.f, bands, nb) && put_chunk(a.f, "IEND", NULL, 0);
-        if (!ok) {
-            sp_atomic_close(ctx, &a, 0);
-            s = sp_fail(ctx, SP_ERR_IO, "%s: PNG write failed: %s", path, strerror(errno));
-        } else {
-            s = sp_atomic_close(ctx, &a, 1);
-        }
+    for (int b = 0; b < nb && !failed && p->ok; b++) {
+        p->adler = adler32_combine(p->adler, bands[b].adler, (z_off_t)bands[b].nin);
+        p->ok = idat_put(p, bands[b].out, bands[b].nout);
     }
     for (int b = 0; b < nb; b++)
         free(bands[b].out);
     free(bands);
+    p->next += nrows;
+    if (failed)
+        return sp_fail(ctx, SP_ERR_NOMEM, "%s: out of memory compressing the PNG", path);
+    if (!p->ok)
+        return sp_fail(ctx, SP_ERR_IO, "%s: PNG write failed: %s", path, strerror(errno));
+    return SP_OK;
+}
+
+sp_status sp_png_stream_close(sp_context *ctx, sp_png_stream *p, int commit)
+{
+    sp_status s = SP_OK;
+    if (!p->idat)
+        return SP_OK; /* never opened, or closed */
+    if (commit && p->next != p->rows)
+        s = sp_fail(ctx, SP_ERR_INVALID, "%s: PNG closed after %d of its %d rows", p->a.path,
+                    p->next, p->rows);
+    if (commit && !s) {
+        unsigned char a[4];
+        put32(a, (uint32_t)p->adler);
+        p->ok = p->ok && idat_put(p, a, 4) && put_chunk(p->a.f, "IDAT", p->idat, p->used) &&
+                put_chunk(p->a.f, "IEND", NULL, 0);
+        if (!p->ok)
+            s = sp_fail(ctx, SP_ERR_IO, "%s: PNG write failed: %s", p->a.path, strerror(errno));
+    }
+    if (commit && !s)
+        s = sp_atomic_close(ctx, &p->a, 1);
+    else
+        sp_atomic_close(ctx, &p->a, 0);
+    free(p->idat);
+    p->idat = NULL;
     return s;
+}
+
+sp_status sp_png_write_levels(sp_context *ctx, const char *path, const unsigned char *levels,
+                              int rows, int cols, int bits, const char *const *keys,
+                              const char *const *values, int ntext, int threads)
+{
+    if (!levels)
+        return sp_fail(ctx, SP_ERR_INVALID, "%s: no PNG levels", path);
+    sp_png_stream p;
+    sp_status s = sp_png_stream_open(ctx, &p, path, rows, cols, bits, keys, values, ntext,
+                                     threads);
+    if (s)
+        return s;
+    s = sp_png_stream_rows(ctx, &p, levels, rows);
+    sp_status c = sp_png_stream_close(ctx, &p, !s);
+    return s ? s : c;
 }
