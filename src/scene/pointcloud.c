@@ -610,6 +610,11 @@ static sp_status ply_vertices(sp_context *ctx, const char *path, const ply_eleme
         }
         if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
             return ply_fail_at(ctx, path, h, br, tr, "a vertex has a non-finite coordinate");
+        /* binary floats can hold NaN and infinities (text ones are refused
+         * as they are read): they would become NaN amplitudes */
+        if (!isfinite(v[3]) || !isfinite(v[4]) || !isfinite(v[5]) || !isfinite(v[6]))
+            return ply_fail_at(ctx, path, h, br, tr,
+                               "a vertex has a non-finite intensity or colour");
         sp_status s = add_point(ctx, path, c, v, c->nchan == 1 ? v + 3 : v + 4);
         if (s)
             return s;

@@ -1,0 +1,3 @@
+objects:
+  - model: ../models/cloud_nan_intensity.ply
+    representation: points
