@@ -141,8 +141,16 @@ typedef struct occ_cand {
     int pos;
 } occ_cand;
 
+/* A run of candidates: mask[pos .. pos+cnt-1], consecutive masks of one
+ * chain (or one mask). */
+typedef struct occ_run {
+    int pos, cnt;
+} occ_run;
+
 /* Per thread: reusable scratch. */
 typedef struct thread_ws {
+    occ_run *run; /* the group's candidates as runs (make_runs) */
+    int nrun, cap_run;
     int *stack, *cand, *own;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
@@ -590,11 +598,45 @@ static int grow_cands(thread_ws *w, int n)
     return 0;
 }
 
+/* w->cand (positions, any order) sorted and cut into w->run: maximal runs
+ * of consecutive positions linked in one chain (tree.link). */
+static sp_status make_runs(const occ_tree *t, thread_ws *w)
+{
+    int n = w->ncand, *c = w->cand;
+    if (n > 48) {
+        qsort(c, (size_t)n, sizeof *c, cmp_int);
+    } else {
+        for (int i = 1; i < n; i++) {
+            int x = c[i], k = i;
+            for (; k > 0 && c[k - 1] > x; k--)
+                c[k] = c[k - 1];
+            c[k] = x;
+        }
+    }
+    if (n > w->cap_run) {
+        int cap = w->cap_run ? w->cap_run : 64;
+        while (cap < n)
+            cap *= 2;
+        if (!OCC_GROW(w->run, cap))
+            return SP_ERR_NOMEM;
+        w->cap_run = cap;
+    }
+    w->nrun = 0;
+    for (int i = 0; i < n;) {
+        int k = i + 1;
+        while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
+            k++;
+        w->run[w->nrun++] = (occ_run){c[i], k - i};
+        i = k;
+    }
+    return SP_OK;
+}
+
 /* The walk over the tree for one group: w->ug gains the certain intervals,
  * w->cand gets the candidate masks (positions in tree.mask). */
 static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
 {
-    w->ncand = 0;
+    w->ncand = w->nrun = 0;
     if (t->root < 0)
         return SP_OK;
     int sp = 0;
@@ -642,7 +684,7 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     for (int q = 0; q < k; q++)
         w->cand[q] = w->cb[q].pos;
     w->ncand = k;
-    return SP_OK;
+    return make_runs(t, w);
 }
 
 /* ------------------------------------------------------------------ */
@@ -759,12 +801,74 @@ static int push_shadow(thread_ws *w, int n, double s0, double s1)
     return n + 1;
 }
 
-/* Stages 5-7 for one point from the group's certain list and candidates. */
+/* The union under construction: w->sh[0..merged-1] are disjoint components
+ * (each new shadow merged by the predicate of sp_extents_insert), then,
+ * past COMP_MAX of them, shadows appended unmerged for one sort at the
+ * end.  Returns 1 when the new component covers [lo, hi] within tol (the
+ * point is hidden whatever else is added), -1 when out of memory. */
+typedef struct occ_union {
+    int n, merged;
+} occ_union;
+
+static int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo, double hi,
+                     double tol)
+{
+    if (u->merged < u->n || u->merged >= COMP_MAX) {
+        u->n = push_shadow(w, u->n, s0, s1);
+        return u->n < 0 ? -1 : 0;
+    }
+    for (int k = 0; k < u->merged;) {
+        const sp_extent *c = &w->sh[k];
+        if (c->end >= s0 - tol && c->start <= s1 + tol) { /* touching: absorb */
+            s0 = dmin(s0, c->start), s1 = dmax(s1, c->end);
+            w->sh[k] = w->sh[--u->merged];
+            k = 0;
+        } else {
+            k++;
+        }
+    }
+    u->n = u->merged = push_shadow(w, u->merged, s0, s1);
+    if (u->n < 0)
+        return -1;
+    return s0 <= lo + tol && s1 >= hi - tol;
+}
+
+/* The union of the shadows of the run mask[pos .. pos+cnt-1] of one chain
+ * (consecutive masks share an end bit for bit) from P, in one interval,
+ * when every mask of it is case 2 of occ_shadow_len for P (both ends
+ * strictly in front of P and at z <= 0, not collinear, not P's own): their
+ * shadows [proj(A), proj(B)] abut at the shared ends, so their union is
+ * [min, max] of the same projections, computed by the same operations as
+ * occ_shadow_len, then clipped to [h0, h1] like each of them.  0 when the
+ * run has another kind of mask (then each goes through occ_shadow_len), 1
+ * with the interval in [*s0, *s1] (maybe empty: *s1 <= *s0). */
+static int run_shadow(const occ_tree *t, const sp_emitter *e, double px, double pz, int pos,
+                      int cnt, double h0, double h1, double eps, double *s0, double *s1)
+{
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int i = pos; i < pos + cnt; i++) {
+        const sp_mask *m = &t->mask[i];
+        double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1, len = t->len[i];
+        if (!(az > pz && bz > pz && az <= 0 && bz <= 0 && len > eps) || occ_own_mask(e, m) ||
+            fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)
+            return 0;
+        double pa = occ_project(px, pz, ax, az), pb = occ_project(px, pz, bx, bz);
+        lo = dmin(lo, dmin(pa, pb));
+        hi = dmax(hi, dmax(pa, pb));
+    }
+    *s0 = lo < h0 ? h0 : lo;
+    *s1 = hi > h1 ? h1 : hi;
+    return 1;
+}
+
+/* Stages 5-7 for one point from the group's certain list and candidate
+ * runs (w->run: maximal runs of consecutive chain masks among the
+ * candidates; a lone mask is a run of one). */
 static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt *p,
                             double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
                             occ_res *r, int buf)
 {
-    double tol = o->merge_tol_mm, s0, s1;
+    double tol = o->merge_tol_mm, eps = o->geom_eps_mm, s0, s1;
     if (copy_list(&w->ug, &w->occ) ||
         occ_insert_input_gaps(e, h0, h1, tol, &w->occ, &w->tmp))
         return SP_ERR_NOMEM;
@@ -773,45 +877,40 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         w->c.dropped++;
         return SP_OK;
     }
-    /* The union as a short unsorted list of components, each new shadow
-     * merged by the predicate of sp_extents_insert; past COMP_MAX
-     * components the rest are appended and merged by one sort. */
-    int n = 0, nwild = t->nmask - t->ntree, shadows = 0; /* wild: tested for all */
-    for (int k = 0; k < w->occ.count && n >= 0; k++)
-        n = push_shadow(w, n, w->occ.v[k].start, w->occ.v[k].end);
-    int merged = n; /* w->sh[0..merged-1] are disjoint components */
-    for (int q = 0; q < w->ncand + nwild && n >= 0; q++) {
-        int pos = q < w->ncand ? w->cand[q] : t->ntree + q - w->ncand;
-        const sp_mask *m = &t->mask[pos];
-        if (occ_own_mask(e, m))
-            continue;
-        w->c.tests++;
-        if (!occ_shadow_len(p->px, p->pz, m, t->len[pos], h0, h1, o->geom_eps_mm, &s0, &s1))
-            continue;
-        shadows++;
-        if (merged < n || merged >= COMP_MAX) { /* sorting at the end */
-            n = push_shadow(w, n, s0, s1);
-            continue;
-        }
-        for (int k = 0; k < merged;) {
-            const sp_extent *c = &w->sh[k];
-            if (c->end >= s0 - tol && c->start <= s1 + tol) { /* touching: absorb */
-                s0 = dmin(s0, c->start), s1 = dmax(s1, c->end);
-                w->sh[k] = w->sh[--merged];
-                k = 0;
-            } else {
-                k++;
-            }
-        }
-        n = push_shadow(w, merged, s0, s1);
-        merged = n;
-        if (s0 <= p->lo + tol && s1 >= p->hi - tol)
-            break; /* hidden: the rest cannot make it visible */
-    }
-    if (n < 0)
+    occ_union u = {0, 0};
+    for (int k = 0; k < w->occ.count && u.n >= 0; k++)
+        u.n = push_shadow(w, u.n, w->occ.v[k].start, w->occ.v[k].end);
+    if (u.n < 0)
         return SP_ERR_NOMEM;
-    w->c.shadows += (size_t)shadows;
-    if (merge_shadows(w, n, tol))
+    u.merged = u.n;
+    size_t tests = 0;
+    int hidden = 0, nwild = t->nmask - t->ntree; /* wild: tested for all */
+    for (int q = 0; q < w->nrun + 1 && !hidden; q++) {
+        int pos = q < w->nrun ? w->run[q].pos : t->ntree;
+        int cnt = q < w->nrun ? w->run[q].cnt : nwild;
+        tests += (size_t)cnt;
+        if (q < w->nrun && run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
+            if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
+                return SP_ERR_NOMEM;
+            continue;
+        }
+        for (int i = pos; i < pos + cnt && !hidden; i++) { /* mask by mask */
+            const sp_mask *m = &t->mask[i];
+            if (occ_own_mask(e, m)) {
+                tests--;
+                continue;
+            }
+            if (occ_shadow_len(p->px, p->pz, m, t->len[i], h0, h1, eps, &s0, &s1) &&
+                (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
+                return SP_ERR_NOMEM;
+        }
+    }
+    w->c.tests += tests;
+    if (hidden) {
+        w->c.dropped++;
+        return SP_OK;
+    }
+    if (merge_shadows(w, u.n, tol))
         return SP_ERR_NOMEM;
     if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
         w->c.dropped++;
@@ -837,6 +936,8 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
         return SP_ERR_NOMEM;
     for (int k = 0; k < t->ntree; k++)
         w->cand[w->ncand++] = k;
+    if (make_runs(t, w))
+        return SP_ERR_NOMEM;
     sp_extents_clear(&w->ug);
     return eval_point(t, e, p, h0, h1, o, w, r, buf);
 }
@@ -932,6 +1033,7 @@ static void thread_ws_free(thread_ws *w)
 {
     free(w->stack);
     free(w->cand);
+    free(w->run);
     free(w->cb);
     free(w->sh);
     free(w->own);
@@ -948,6 +1050,7 @@ static size_t thread_ws_bytes(const thread_ws *w)
 {
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
+               (size_t)w->cap_run * sizeof(occ_run) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)

@@ -71,6 +71,7 @@ void occ_tree_free(occ_tree *t)
         return;
     free(t->mask);
     free(t->len);
+    free(t->link);
     free(t->node);
     free(t->pp);
     free(t->ppnext);
@@ -81,6 +82,7 @@ void occ_tree_free(occ_tree *t)
 size_t occ_tree_bytes(const occ_tree *t)
 {
     size_t b = (size_t)t->cap_mask * sizeof(sp_mask) + (size_t)t->cap_len * sizeof(double) +
+               (size_t)t->cap_link +
                (size_t)t->cap_node * sizeof(occ_node) +
                (size_t)t->cap_pp * sizeof(occ_poly_pos) + (size_t)t->cap_ppnext * sizeof(int);
     if (t->scratch)
@@ -132,6 +134,7 @@ static sp_status reserve(occ_tree *t, int n)
     }
     if (grow((void **)&t->mask, &t->cap_mask, need, sizeof *t->mask) ||
         grow((void **)&t->len, &t->cap_len, need, sizeof *t->len) ||
+        grow((void **)&t->link, &t->cap_link, need, sizeof *t->link) ||
         grow((void **)&t->node, &t->cap_node, 2 * need, sizeof *t->node) ||
         grow((void **)&t->pp, &t->cap_pp, 2 * need, sizeof *t->pp) ||
         grow((void **)&t->ppnext, &t->cap_ppnext, need, sizeof *t->ppnext))
@@ -355,8 +358,13 @@ static int cmp_cz(const void *pa, const void *pb)
 static int build_items(occ_tree *t, const sp_mask *src, const build_scratch *s, item *it,
                        int a, int b)
 {
-    if (b - a == 1)
-        return build_chain(t, src, s->seq, it[a].start, it[a].start + it[a].count, it[a].chain);
+    if (b - a == 1) {
+        int first = t->ntree, id = build_chain(t, src, s->seq, it[a].start,
+                                               it[a].start + it[a].count, it[a].chain);
+        for (int pos = first; pos < t->ntree; pos++) /* chain order: consecutive */
+            t->link[pos] = it[a].chain && pos + 1 < t->ntree;
+        return id;
+    }
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
     for (int k = a; k < b; k++) {
         x0 = fmin(x0, it[k].cx), x1 = fmax(x1, it[k].cx);
@@ -423,7 +431,7 @@ sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
     t->nmask = t->ntree;
     for (int i = 0; i < n; i++) /* wild masks after the tree's */
         if (s->kind[i] == 0)
-            t->mask[t->nmask++] = masks[i];
+            t->link[t->nmask] = 0, t->mask[t->nmask++] = masks[i];
     for (int p = 0; p < t->nmask; p++)
         t->len[p] = mask_len(&t->mask[p]);
     index_polygons(t);

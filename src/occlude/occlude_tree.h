@@ -41,13 +41,15 @@ typedef struct occ_tree {
     int nnode, root;  /* root -1 when the tree is empty                      */
     sp_mask *mask;    /* unmodified copies of the line's masks, tree order   */
     double *len;      /* their lengths (occ_mask_len)                         */
+    unsigned char *link; /* link[pos] = 1: mask[pos + 1] follows mask[pos]
+                            in one chain (they share an end bit for bit)     */
     occ_node *node;
     occ_poly_pos *pp; /* open-addressing table polygon -> first position,
                          npp slots (a power of two)                          */
     int *ppnext;      /* next position of the same polygon, -1 at the end    */
     int npp;
     /* capacities and build scratch, reused from line to line */
-    int cap_mask, cap_len, cap_node, cap_pp, cap_ppnext, cap_scratch;
+    int cap_mask, cap_len, cap_link, cap_node, cap_pp, cap_ppnext, cap_scratch;
     void *scratch;
 } occ_tree;
 
