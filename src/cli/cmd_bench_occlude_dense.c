@@ -22,6 +22,7 @@
  */
 #include "cli/cli.h"
 
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,9 +41,11 @@ static double clock_s(clockid_t id)
 }
 
 /* Best wall-clock and best CPU seconds (all threads) of a timed part: on a
- * shared machine the CPU time is the steadier of the two. */
+ * shared machine the CPU time is the steadier of the two.  cold_cpu: the
+ * first repetition, run after the allocator returned its free memory to
+ * the kernel (malloc_trim), so that the output lands on fresh pages. */
 typedef struct bench_time {
-    double wall, cpu;
+    double wall, cpu, cold_cpu;
 } bench_time;
 
 /* One object of a benchmark scene: a bunny (a sphere without the file)
@@ -220,8 +223,14 @@ static size_t pointset_bytes(const sp_pointset *p)
     return n;
 }
 
-/* Best of reps runs of sp_occlude_lines (fast or all-pairs); the last
- * run's output in *out (freed first), its stats in *sto. */
+/* Best of reps runs of sp_occlude_lines (fast or all-pairs) after one
+ * cold run (fresh pages for the output, best->cold_cpu); the last run's
+ * output in *out (freed first), its stats in *sto.  The repetitions run
+ * with the allocator warm: memory freed by one (the previous output) is
+ * reused by the next, as in consecutive frames of a render.  On this VM a
+ * first touch of a fresh 4 KiB page costs 7-14 us, which for the ~17 MB
+ * output of 10^5 points is ~40 ms, paid alike by both loops (docs/occlude.md
+ * "Dense occlusion"). */
 static sp_status time_occlusion(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
                                 const sp_maskset *ms, int fast, int reps, sp_pointset *out,
                                 sp_occlude_stats *sto, bench_time *best)
@@ -230,14 +239,20 @@ static sp_status time_occlusion(sp_context *ctx, const sp_display *d, const sp_p
     sp_occlude_opts_default(&o);
     o.accelerate = fast;
     best->wall = best->cpu = HUGE_VAL;
-    for (int r = 0; r < reps; r++) {
+    for (int r = -1; r < reps; r++) {
         sp_pointset_free(out);
         memset(sto, 0, sizeof *sto);
+        if (r < 0)
+            malloc_trim(0);
         double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
         sp_status st = sp_occlude_lines(ctx, d, pts, ms, &o, out, sto);
         double t = clock_s(CLOCK_MONOTONIC) - t0, c = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
         if (st)
             return st;
+        if (r < 0) {
+            best->cold_cpu = c;
+            continue;
+        }
         best->wall = fmin(best->wall, t);
         best->cpu = fmin(best->cpu, c);
     }
@@ -278,7 +293,7 @@ static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double dens
     if (dense_scene(ctx, lay, density, &bunny, &sc))
         return sp_cli_error(ctx);
     const sp_display *d = &sc.display;
-    bench_time t_fast, t_pairs, t_fsub = {0, 0};
+    bench_time t_fast, t_pairs, t_fsub = {0, 0, 0};
     sp_status st = dense_input(ctx, &sc, &pts, &ms);
     if (!st)
         st = time_occlusion(ctx, d, &pts, &ms, 1, reps, &fast, &sf, &t_fast);
@@ -311,6 +326,8 @@ static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double dens
                1e3 * t_pairs.cpu, (double)sp.tests, stride > 1 ? " on the same scanplanes" : "");
         printf("    speed-up %.1fx wall, %.1fx cpu; %s\n", t_pairs.wall / f.wall,
                t_pairs.cpu / f.cpu, agree ? "outputs identical" : "OUTPUTS DIFFER");
+        printf("    cold (output on fresh pages): fast %.1f ms cpu, all-pairs %.1f ms cpu: %.1fx\n",
+               1e3 * f.cold_cpu, 1e3 * t_pairs.cold_cpu, t_pairs.cold_cpu / f.cold_cpu);
         rc = agree ? 0 : 1;
     }
     sp_pointset_free(&pts), sp_pointset_free(&fast), sp_pointset_free(&pairs);
@@ -324,17 +341,25 @@ int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
 {
     /* (layout, points entering occlusion); quick: a tenth of the points */
     static const struct { int layout; double points; } rows[3] = {{0, 1e5}, {1, 1e5}, {0, 1e6}};
-    printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, %s):\n",
-           sp_context_threads(ctx), quick ? "single run" : "fast path best of 3");
+    printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, %s; "
+           "allocator warm between repetitions, plus one cold run each):\n",
+           sp_context_threads(ctx), quick ? "single run" : "fast path best of 3, all-pairs best of 2");
+    /* Freed output memory stays with the allocator between repetitions
+     * (time_occlusion), restored to glibc's defaults at the end. */
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     int rc = 0;
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < 3 && !(rc & 2); k++) {
         const dense_layout *lay = &LAYOUTS[rows[k].layout];
         size_t n10;
-        if (count_at(ctx, lay, 10, &n10))
-            return sp_cli_error(ctx);
+        if (count_at(ctx, lay, 10, &n10)) {
+            rc |= 2 | sp_cli_error(ctx);
+            continue;
+        }
         if (!n10) {
             printf("  %s: no dense points at 10 points/mm\n", lay->name);
-            return 1;
+            rc |= 3;
+            continue;
         }
         /* the count is proportional to the density (even spacing) */
         double density = 10.0 * (quick ? rows[k].points / 10 : rows[k].points) / (double)n10;
@@ -342,8 +367,11 @@ int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
         rc |= bench_dense_row(ctx, lay, density, stride, quick ? 1 : 3);
         fflush(stdout);
     }
+    mallopt(M_MMAP_THRESHOLD, 128 << 10);
+    mallopt(M_TRIM_THRESHOLD, 128 << 10);
+    malloc_trim(0);
     struct rusage ru;
     if (!getrusage(RUSAGE_SELF, &ru))
         printf("  process peak resident set so far: %.0f MB\n", ru.ru_maxrss / 1024.0);
-    return rc;
+    return rc ? 1 : 0;
 }

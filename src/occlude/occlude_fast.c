@@ -814,6 +814,7 @@ static int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo
                      double tol)
 {
     if (u->merged < u->n || u->merged >= COMP_MAX) {
+        w->c.shadows++;
         u->n = push_shadow(w, u->n, s0, s1);
         return u->n < 0 ? -1 : 0;
     }
@@ -827,6 +828,7 @@ static int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo
             k++;
         }
     }
+    w->c.shadows++;
     u->n = u->merged = push_shadow(w, u->merged, s0, s1);
     if (u->n < 0)
         return -1;
