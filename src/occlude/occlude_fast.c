@@ -145,12 +145,17 @@ typedef struct occ_cand {
  * chain (or one mask). */
 typedef struct occ_run {
     int pos, cnt;
+    int v0; /* fast runs (prepare_runs): vertices w->vx/vz[v0 .. v0+cnt]; else -1 */
 } occ_run;
 
 /* Per thread: reusable scratch. */
 typedef struct thread_ws {
-    occ_run *run; /* the group's candidates as runs (make_runs) */
-    int nrun, cap_run;
+    occ_run *run, *run2; /* the group's candidates as runs (make_runs), and
+                            scratch for cutting them (prepare_runs)     */
+    int nrun, cap_run, cap_run2;
+    double *vx, *vz, *pj; /* vertices of the fast runs in chain order, and
+                             their projections from the point at hand    */
+    int nv, cap_v;
     int *stack, *cand, *own;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
@@ -626,9 +631,116 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1};
         i = k;
     }
+    return SP_OK;
+}
+
+/* 1 when one of the group's own masks is at a position in [lo, hi). */
+static int holds_own_range(const grp_ctx *g, int lo, int hi)
+{
+    int a = 0, b = g->nown;
+    while (a < b) {
+        int mid = (a + b) / 2;
+        if (g->own[mid] < lo)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    return a < g->nown && g->own[a] < hi;
+}
+
+/* 1 when mask m is case 2 of occ_shadow_len for every point of the group's
+ * rectangle: wholly in front of it, at z <= 0, long enough, and its line
+ * passes nowhere near it.  The collinear test's cross product is affine in
+ * P, so over the rectangle it lies between its corner values; the margin
+ * covers the rounding of those evaluations and of the per-point one. */
+static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
+{
+    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
+    if (!(az > g->rz1 && bz > g->rz1 && az <= 0 && bz <= 0 && len > g->eps))
+        return 0;
+    double cmin = HUGE_VAL, scale = 0;
+    int pos = 0, neg = 0;
+    for (int k = 0; k < 4; k++) {
+        double px = g->rv[k][0], pz = g->rv[k][1];
+        double c = (bx - ax) * (pz - az) - (bz - az) * (px - ax);
+        pos += c > 0, neg += c < 0;
+        cmin = dmin(cmin, fabs(c));
+        scale = dmax(scale, fabs(bx - ax) * fabs(pz - az) + fabs(bz - az) * fabs(px - ax));
+    }
+    return (pos == 4 || neg == 4) && cmin > 2 * g->eps * len + 1e-12 * scale;
+}
+
+/* Lists the vertices of run r (consecutive chain masks) in chain order at
+ * w->vx/vz[w->nv ..]: the first mask's free end first. */
+static void run_vertices(const occ_tree *t, occ_run *r, thread_ws *w)
+{
+    const sp_mask *m = &t->mask[r->pos];
+    double px = m->x0, pz = m->z0, qx = m->x1, qz = m->z1;
+    if (r->cnt > 1) {
+        const sp_mask *n = &t->mask[r->pos + 1];
+        if ((px == n->x0 && pz == n->z0) || (px == n->x1 && pz == n->z1))
+            px = m->x1, pz = m->z1, qx = m->x0, qz = m->z0; /* end 0 is shared */
+    }
+    int v = w->nv;
+    r->v0 = v;
+    w->vx[v] = px, w->vz[v] = pz, w->vx[v + 1] = qx, w->vz[v + 1] = qz;
+    for (int i = r->pos + 1; i < r->pos + r->cnt; i++, v++) {
+        const sp_mask *n = &t->mask[i];
+        int from0 = n->x0 == w->vx[v + 1] && n->z0 == w->vz[v + 1];
+        w->vx[v + 2] = from0 ? n->x1 : n->x0;
+        w->vz[v + 2] = from0 ? n->z1 : n->z0;
+    }
+    w->nv += r->cnt + 1;
+}
+
+/* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
+ * point of the group and none of its own (per point: only the projections
+ * of their vertices, listed by run_vertices), and the rest. */
+static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
+{
+    int need = 0;
+    for (int q = 0; q < w->nrun; q++)
+        need += w->run[q].cnt;
+    if (2 * need > w->cap_v) {
+        int cap = w->cap_v ? w->cap_v : 256;
+        while (cap < 2 * need)
+            cap *= 2;
+        if (!(OCC_GROW(w->vx, cap) && OCC_GROW(w->vz, cap) && OCC_GROW(w->pj, cap)))
+            return SP_ERR_NOMEM;
+        w->cap_v = cap;
+    }
+    if (need > w->cap_run2) {
+        int cap = w->cap_run2 ? w->cap_run2 : 64;
+        while (cap < need)
+            cap *= 2;
+        if (!OCC_GROW(w->run2, cap))
+            return SP_ERR_NOMEM;
+        w->cap_run2 = cap;
+    }
+    int n = 0;
+    w->nv = 0;
+    for (int q = 0; q < w->nrun; q++) {
+        const occ_run *r = &w->run[q];
+        for (int i = r->pos; i < r->pos + r->cnt;) {
+            int fast = case2_for_group(&t->mask[i], t->len[i], g) && !holds_own_range(g, i, i + 1);
+            int k = i + 1;
+            while (k < r->pos + r->cnt &&
+                   (case2_for_group(&t->mask[k], t->len[k], g) && !holds_own_range(g, k, k + 1)) == fast)
+                k++;
+            occ_run piece = {i, k - i, -1};
+            if (fast)
+                run_vertices(t, &piece, w);
+            w->run2[n++] = piece;
+            i = k;
+        }
+    }
+    occ_run *tmp = w->run;
+    int cap = w->cap_run;
+    w->run = w->run2, w->cap_run = w->cap_run2, w->nrun = n;
+    w->run2 = tmp, w->cap_run2 = cap;
     return SP_OK;
 }
 
@@ -636,7 +748,7 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
  * w->cand gets the candidate masks (positions in tree.mask). */
 static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
 {
-    w->ncand = w->nrun = 0;
+    w->ncand = w->nrun = w->nv = 0;
     if (t->root < 0)
         return SP_OK;
     int sp = 0;
@@ -684,7 +796,8 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     for (int q = 0; q < k; q++)
         w->cand[q] = w->cb[q].pos;
     w->ncand = k;
-    return make_runs(t, w);
+    sp_status st = make_runs(t, w);
+    return st ? st : prepare_runs(t, g, w);
 }
 
 /* ------------------------------------------------------------------ */
@@ -887,10 +1000,25 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
     u.merged = u.n;
     size_t tests = 0;
     int hidden = 0, nwild = t->nmask - t->ntree; /* wild: tested for all */
+    double px = p->px, pz = p->pz, npz = -pz, *pj = w->pj;
+    const double *vx = w->vx, *vz = w->vz;
+    for (int k = 0; k < w->nv; k++) /* the same operations as occ_project */
+        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
     for (int q = 0; q < w->nrun + 1 && !hidden; q++) {
         int pos = q < w->nrun ? w->run[q].pos : t->ntree;
         int cnt = q < w->nrun ? w->run[q].cnt : nwild;
         tests += (size_t)cnt;
+        if (q < w->nrun && w->run[q].v0 >= 0) { /* case 2 for the whole group */
+            const double *v = pj + w->run[q].v0;
+            double lo = v[0], hi = v[0];
+            for (int k = 1; k <= cnt; k++)
+                lo = dmin(lo, v[k]), hi = dmax(hi, v[k]);
+            s0 = lo < h0 ? h0 : lo;
+            s1 = hi > h1 ? h1 : hi;
+            if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
+                return SP_ERR_NOMEM;
+            continue;
+        }
         if (q < w->nrun && run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
             if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
                 return SP_ERR_NOMEM;
@@ -940,6 +1068,7 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
         w->cand[w->ncand++] = k;
     if (make_runs(t, w))
         return SP_ERR_NOMEM;
+    w->nv = 0; /* no run is fast: no group */
     sp_extents_clear(&w->ug);
     return eval_point(t, e, p, h0, h1, o, w, r, buf);
 }
@@ -1036,6 +1165,10 @@ static void thread_ws_free(thread_ws *w)
     free(w->stack);
     free(w->cand);
     free(w->run);
+    free(w->run2);
+    free(w->vx);
+    free(w->vz);
+    free(w->pj);
     free(w->cb);
     free(w->sh);
     free(w->own);
@@ -1052,7 +1185,8 @@ static size_t thread_ws_bytes(const thread_ws *w)
 {
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
-               (size_t)w->cap_run * sizeof(occ_run) +
+               (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
+               3 * (size_t)w->cap_v * sizeof(double) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
