@@ -696,6 +696,13 @@ static void run_vertices(const occ_tree *t, occ_run *r, thread_ws *w)
     w->nv += r->cnt + 1;
 }
 
+/* 1 when mask i is case 2 for the whole group and none of its own (own:
+ * whether its run holds one of them at all). */
+static int mask_fast(const occ_tree *t, const grp_ctx *g, int i, int own)
+{
+    return case2_for_group(&t->mask[i], t->len[i], g) && !(own && holds_own_range(g, i, i + 1));
+}
+
 /* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
  * point of the group and none of its own (per point: only the projections
  * of their vertices, listed by run_vertices), and the rest. */
@@ -724,11 +731,12 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     w->nv = 0;
     for (int q = 0; q < w->nrun; q++) {
         const occ_run *r = &w->run[q];
+        int own = holds_own_range(g, r->pos, r->pos + r->cnt), next = -1;
         for (int i = r->pos; i < r->pos + r->cnt;) {
-            int fast = case2_for_group(&t->mask[i], t->len[i], g) && !holds_own_range(g, i, i + 1);
+            int fast = next >= 0 ? next : mask_fast(t, g, i, own);
             int k = i + 1;
-            while (k < r->pos + r->cnt &&
-                   (case2_for_group(&t->mask[k], t->len[k], g) && !holds_own_range(g, k, k + 1)) == fast)
+            next = -1;
+            while (k < r->pos + r->cnt && (next = mask_fast(t, g, k, own)) == fast)
                 k++;
             occ_run piece = {i, k - i, -1};
             if (fast)
@@ -754,9 +762,10 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     int sp = 0;
     if (grow_ints(&w->stack, &w->cap_stack, 128))
         return SP_ERR_NOMEM;
-    w->stack[sp++] = t->root;
+    w->stack[sp++] = 2 * t->root; /* 2 id + 1: an ancestor's aggregate is in C */
     while (sp > 0) {
-        const occ_node *n = &t->node[w->stack[--sp]];
+        int top = w->stack[--sp], agg = top & 1;
+        const occ_node *n = &t->node[top >> 1];
         w->c.nodes++;
         if (!(n->z1 > g->gz0) || n->z0 > 0)
             continue; /* behind every point, or beyond the hologram plane */
@@ -766,11 +775,16 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         if (n->child[0] < 0 &&
             (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)))
             continue;
-        if (n->chain && n->z0 > g->gz1 && !holds_own(n, g) && aggregate(n, g, &c0, &c1)) {
+        /* below a node whose aggregate is in C, aggregates rarely add to it:
+         * skipped (C only ever gets intervals certain for the group, so
+         * this changes the work, never the result) */
+        if (!agg && n->chain && n->z0 > g->gz1 && !holds_own(n, g) &&
+            aggregate(n, g, &c0, &c1)) {
             if (sp_extents_insert(&w->ug, c0, c1, g->tol))
                 return SP_ERR_NOMEM;
             if (occ_contains(&w->ug, s0, s1))
                 continue;
+            agg = 1;
         }
         if (n->child[0] < 0) {
             if (grow_cands(w, w->ncand + 1))
@@ -782,8 +796,8 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             return SP_ERR_NOMEM;
         const occ_node *a = &t->node[n->child[0]], *b = &t->node[n->child[1]];
         int near = a->z1 >= b->z1 ? 0 : 1; /* nearer the hologram first */
-        w->stack[sp++] = n->child[1 - near];
-        w->stack[sp++] = n->child[near];
+        w->stack[sp++] = 2 * n->child[1 - near] + agg;
+        w->stack[sp++] = 2 * n->child[near] + agg;
     }
     /* Candidates whose bound the later aggregates cover add nothing (the
      * rest stay in walk order: nearer the hologram first). */
