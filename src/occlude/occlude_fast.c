@@ -365,6 +365,22 @@ static int cmp_int(const void *pa, const void *pb)
     return (a > b) - (a < b);
 }
 
+/* Sorts c[0..n-1] ascending: insertion sort for the short lists of a group
+ * (own masks, candidates), qsort beyond. */
+static void sort_ints(int *c, int n)
+{
+    if (n > 128) {
+        qsort(c, (size_t)n, sizeof *c, cmp_int);
+        return;
+    }
+    for (int i = 1; i < n; i++) {
+        int x = c[i], k = i;
+        for (; k > 0 && c[k - 1] > x; k--)
+            c[k] = c[k - 1];
+        c[k] = x;
+    }
+}
+
 /* out = a intersected with b (both sorted and disjoint). */
 static sp_status intersect(const sp_extent_list *a, const sp_extent_list *b,
                            sp_extent_list *out)
@@ -455,8 +471,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
             w->own[w->nown++] = pos;
         }
     }
-    if (w->nown > 1)
-        qsort(w->own, (size_t)w->nown, sizeof *w->own, cmp_int);
+    sort_ints(w->own, w->nown);
     gc->own = w->own;
     gc->nown = w->nown;
     sp_extents_clear(&w->ug);
@@ -608,16 +623,7 @@ static int grow_cands(thread_ws *w, int n)
 static sp_status make_runs(const occ_tree *t, thread_ws *w)
 {
     int n = w->ncand, *c = w->cand;
-    if (n > 48) {
-        qsort(c, (size_t)n, sizeof *c, cmp_int);
-    } else {
-        for (int i = 1; i < n; i++) {
-            int x = c[i], k = i;
-            for (; k > 0 && c[k - 1] > x; k--)
-                c[k] = c[k - 1];
-            c[k] = x;
-        }
-    }
+    sort_ints(c, n);
     if (n > w->cap_run) {
         int cap = w->cap_run ? w->cap_run : 64;
         while (cap < n)
@@ -770,11 +776,13 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         if (!(n->z1 > g->gz0) || n->z0 > 0)
             continue; /* behind every point, or beyond the hologram plane */
         double s0, s1, c0, c1;
-        if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+        int leaf = n->child[0] < 0;
+        if (leaf && n->z0 > g->rz1 && n->z1 <= 0) { /* the tight bound alone */
+            if (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+                continue;
+        } else if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)) {
             continue;
-        if (n->child[0] < 0 &&
-            (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)))
-            continue;
+        }
         /* below a node whose aggregate is in C, aggregates rarely add to it:
          * skipped (C only ever gets intervals certain for the group, so
          * this changes the work, never the result) */
