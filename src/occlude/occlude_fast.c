@@ -844,21 +844,6 @@ static sp_status store_regions(thread_ws *w, const sp_extent_list *vis, occ_res 
     return SP_OK;
 }
 
-static sp_status copy_list(const sp_extent_list *a, sp_extent_list *b)
-{
-    if (a->count > b->cap) {
-        sp_extent *v = realloc(b->v, (size_t)a->count * sizeof *v);
-        if (!v)
-            return SP_ERR_NOMEM;
-        b->v = v;
-        b->cap = a->count;
-    }
-    if (a->count)
-        memcpy(b->v, a->v, (size_t)a->count * sizeof *a->v);
-    b->count = a->count;
-    return SP_OK;
-}
-
 /* Sorts v[0..n-1] by start: quicksort (median of three) down to runs of
  * 16, then one insertion pass (glibc's qsort costs several times more on
  * these short arrays). */
@@ -998,6 +983,32 @@ static int run_shadow(const occ_tree *t, const sp_emitter *e, double px, double 
     return 1;
 }
 
+/* The gaps occ_insert_input_gaps inserts for an emitter with one input
+ * region (the same values, by the same comparisons), in gap[]; their
+ * number, or -1 when e has none or several regions. */
+static int input_gaps_one(const sp_emitter *e, double h0, double h1, sp_extent gap[2])
+{
+    if (e->nregions != 1)
+        return e->nregions < 0 ? 0 : -1;
+    double s = e->regions[0].start, t = e->regions[0].end, x = h0;
+    if (s > t) {
+        double u = s;
+        s = t;
+        t = u;
+    }
+    int n = 0;
+    if (!(x < h1))
+        return 0;
+    double a = s > h1 ? h1 : s;
+    if (a > x)
+        gap[n++] = (sp_extent){x, a};
+    if (t > x)
+        x = t;
+    if (x < h1)
+        gap[n++] = (sp_extent){x, h1};
+    return n;
+}
+
 /* Stages 5-7 for one point from the group's certain list and candidate
  * runs (w->run: maximal runs of consecutive chain masks among the
  * candidates; a lone mask is a run of one). */
@@ -1006,22 +1017,36 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
                             occ_res *r, int buf)
 {
     double tol = o->merge_tol_mm, eps = o->geom_eps_mm, s0, s1;
-    if (copy_list(&w->ug, &w->occ) ||
-        occ_insert_input_gaps(e, h0, h1, tol, &w->occ, &w->tmp))
-        return SP_ERR_NOMEM;
     *r = (occ_res){-1, buf, 0};
-    if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
-        w->c.dropped++;
-        return SP_OK;
-    }
+    /* the union starts from C and the point's input gaps (the closure does
+     * not depend on the order of insertion) */
     occ_union u = {0, 0};
-    for (int k = 0; k < w->occ.count && u.n >= 0; k++)
-        u.n = push_shadow(w, u.n, w->occ.v[k].start, w->occ.v[k].end);
+    for (int k = 0; k < w->ug.count && u.n >= 0; k++)
+        u.n = push_shadow(w, u.n, w->ug.v[k].start, w->ug.v[k].end);
     if (u.n < 0)
         return SP_ERR_NOMEM;
     u.merged = u.n;
+    int hidden = 0;
+    sp_extent gap[2];
+    int ngap = input_gaps_one(e, h0, h1, gap);
+    if (ngap < 0) { /* several input regions: the general rule */
+        sp_extents_clear(&w->gaps);
+        if (occ_insert_input_gaps(e, h0, h1, tol, &w->gaps, &w->tmp))
+            return SP_ERR_NOMEM;
+        for (int k = 0; k < w->gaps.count && !hidden; k++)
+            hidden = union_add(w, &u, w->gaps.v[k].start, w->gaps.v[k].end, p->lo, p->hi, tol);
+    } else {
+        for (int k = 0; k < ngap && !hidden; k++)
+            hidden = union_add(w, &u, gap[k].start, gap[k].end, p->lo, p->hi, tol);
+    }
+    if (hidden < 0)
+        return SP_ERR_NOMEM;
+    if (hidden) {
+        w->c.dropped++;
+        return SP_OK;
+    }
     size_t tests = 0;
-    int hidden = 0, nwild = t->nmask - t->ntree; /* wild: tested for all */
+    int nwild = t->nmask - t->ntree; /* wild: tested for all */
     double px = p->px, pz = p->pz, npz = -pz, *pj = w->pj;
     const double *vx = w->vx, *vz = w->vz;
     for (int k = 0; k < w->nv; k++) /* the same operations as occ_project */
