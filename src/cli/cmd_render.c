@@ -58,6 +58,7 @@ typedef struct render_args {
     sp_render_report *rep; /* the HTML report, or NULL */
     int allow_empty; /* --allow-empty: write frames that image nothing */
     int stream;      /* --stream: band by band (render_stream.c), no views */
+    int shared;      /* fewer frames than processes: each frame shared (render_share.c) */
 } render_args;
 
 /* Mean depth of the visible points: where the view sweep focuses. */
@@ -135,25 +136,36 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     sp_status s = sp_commit_begin(ctx);
     if (s)
         return s;
-    s = ra->rep ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
-    if (!s && ra->stream) {
-        memset(&ps, 0, sizeof ps);
+    int root = !ra->shared || sp_par_root(); /* this process writes the frame's files */
+    double depth = 0;
+    size_t npoints = 0;
+    memset(&ps, 0, sizeof ps);
+    s = ra->rep && root ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
+    if (!s && ra->shared) {
+        s = sp_render_share_frame(ctx, sc, d, o, f, stem, ra->stream ? ra->formats : NULL, fr,
+                                  &st, &depth, &npoints);
+        stage_done(ra, SP_RR_FRINGE, &t0);
+        if (!root) { /* the rest is rank 0's */
+            sp_status c = sp_commit_end(ctx, s == SP_OK);
+            return s ? s : c;
+        }
+    } else if (!s && ra->stream) {
         s = sp_render_stream_frame(ctx, sc, d, o, f, stem, ra->formats, &st);
         stage_done(ra, SP_RR_FRINGE, &t0);
-    } else if (!s)
+    } else if (!s) {
         s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
-    else
-        memset(&ps, 0, sizeof ps);
-    if (!ra->stream)
+        depth = mean_depth(&ps);
+        npoints = sp_pointset_count(&ps);
         stage_done(ra, SP_RR_OCCLUDE, &t0);
-    if (!s && !ra->stream) {
-        snprintf(path, sizeof path, "%s.hiro", stem);
-        s = sp_hiro_write(ctx, path, &ps, 0);
-        stage_done(ra, SP_RR_POINTS, &t0);
-    }
-    if (!s && !ra->stream) {
-        s = sp_fringe_frame(ctx, d, &ps, fr);
-        stage_done(ra, SP_RR_FRINGE, &t0);
+        if (!s) {
+            snprintf(path, sizeof path, "%s.hiro", stem);
+            s = sp_hiro_write(ctx, path, &ps, 0);
+            stage_done(ra, SP_RR_POINTS, &t0);
+        }
+        if (!s) {
+            s = sp_fringe_frame(ctx, d, &ps, fr);
+            stage_done(ra, SP_RR_FRINGE, &t0);
+        }
     }
     if (!s && !ra->stream) {
         s = write_fringes(ctx, d, fr, stem, ra->formats);
@@ -170,9 +182,8 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     if (!s && ra->rep && ra->view && ra->stream) {
         sp_rr_no_views(ra->rep, "--stream: the eye views need the whole frame (scanplane "
                        "view FRAME.npy makes them)");
-    } else if (!s && ra->view && sp_pointset_count(&ps) > 0) {
-        s = sp_render_views(ctx, d, fr, mean_depth(&ps), ra->view_count, ra->outdir, f,
-                            ra->rep);
+    } else if (!s && ra->view && npoints > 0) {
+        s = sp_render_views(ctx, d, fr, depth, ra->view_count, ra->outdir, f, ra->rep);
         stage_done(ra, SP_RR_VIEWS, &t0);
     } else if (!s && ra->rep && ra->view) {
         sp_rr_no_views(ra->rep, "no visible points in this frame");
@@ -267,7 +278,7 @@ static int render_main(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0, 0};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0, 0, 0};
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -324,9 +335,12 @@ static int render_main(int argc, char **argv)
     ra.count = f1 - f0 + 1;
     int procs = sp_par_size(), me = sp_par_rank();
     /* round k: rank r renders frame f0 + k procs + r; after each round all
-     * know whether every frame so far succeeded */
-    for (int k = 0; k * procs < ra.count && !rc; k++) {
-        int f = f0 + k * procs + me, failed = 0;
+     * know whether every frame so far succeeded.  With fewer frames than
+     * processes every process works on every frame: round k is frame f0 + k */
+    ra.shared = procs > 1 && ra.count < procs;
+    int step = ra.shared ? 1 : procs, mine = ra.shared ? 0 : me;
+    for (int k = 0; k * step < ra.count && !rc; k++) {
+        int f = f0 + k * step + mine, failed = 0;
         if (f <= f1) {
             char label[64];
             ra.nth = f - f0 + 1;
@@ -349,7 +363,9 @@ static int render_main(int argc, char **argv)
         if (!ctx->quiet)
             fprintf(stderr, "rendered frames %d..%d into %s%s%s\n", f0, f1, ra.outdir,
                     ra.outdir[0] && ra.outdir[strlen(ra.outdir) - 1] == '/' ? "" : "/",
-                    procs > 1 ? " (frames shared by the MPI processes)" : "");
+                    ra.shared  ? " (scanplanes shared by the MPI processes)"
+                    : procs > 1 ? " (frames shared by the MPI processes)"
+                                : "");
     }
     free(fr);
     sp_scene_free(&sc);

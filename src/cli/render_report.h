@@ -75,6 +75,20 @@ sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_d
                                  const sp_occlude_opts *o, int frame, const char *stem,
                                  const char *formats, sp_occlude_stats *st);
 
+/* The statistics of two bands summed into *t (render_stream.c). */
+void sp_cli_add_stats(sp_occlude_stats *t, const sp_occlude_stats *b);
+
+/* A frame of `mpirun -np N render` shared by all N processes, used when
+ * there are fewer frames than processes (render_share.c): collective.  On
+ * rank 0 it writes stem.hiro and, with formats (--stream), the fringe
+ * files band by band, or else puts the frame's rows into fr; *st, *depth
+ * (the mean z of the visible points, 0 when none) and *points are the
+ * frame's on rank 0. */
+sp_status sp_render_share_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
+                                const sp_occlude_opts *o, int frame, const char *stem,
+                                const char *formats, float *fr, sp_occlude_stats *st,
+                                double *depth, size_t *points);
+
 /* The view stage of render (render_views.c): the sweep of `count` eyes
  * across the view zone focused at `focus`, written as
  *   view_NNNN.gif (animation), view_eyeKK_NNNN.png (+ .json) for each eye,

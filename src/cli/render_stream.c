@@ -20,22 +20,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Sums, but a peak stays a peak. */
-static void add_stats(sp_occlude_stats *t, const sp_occlude_stats *b)
+/* The statistics of several bands: every field of sp_occlude_stats is a
+ * count over lines (summed) but scratch_bytes, a peak (the larger kept);
+ * taken field by field as size_t, so that a field added later is summed
+ * too. */
+_Static_assert(sizeof(sp_occlude_stats) % sizeof(size_t) == 0,
+               "sp_occlude_stats holds size_t counts only");
+void sp_cli_add_stats(sp_occlude_stats *t, const sp_occlude_stats *b)
 {
+    enum { N = sizeof(sp_occlude_stats) / sizeof(size_t) };
+    size_t tv[N], bv[N];
     size_t peak = t->scratch_bytes > b->scratch_bytes ? t->scratch_bytes : b->scratch_bytes;
-    t->points_edges += b->points_edges;
-    t->points_culled += b->points_culled;
-    t->points_dropped += b->points_dropped;
-    t->points_out += b->points_out;
-    t->points_dense += b->points_dense;
-    t->points_facets += b->points_facets;
-    t->masks += b->masks;
-    t->tests += b->tests;
-    t->shadows += b->shadows;
-    t->nodes += b->nodes;
-    t->groups += b->groups;
-    t->points_cloud += b->points_cloud;
+    memcpy(tv, t, sizeof tv);
+    memcpy(bv, b, sizeof bv);
+    for (int i = 0; i < N; i++)
+        tv[i] += bv[i];
+    memcpy(t, tv, sizeof tv);
     t->scratch_bytes = peak;
 }
 
@@ -76,7 +76,7 @@ static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
     sp_status s = sp_occlude_scene(b->ctx, b->sc, b->d, b->frame, &ob, &ps, &bst);
     if (s)
         return s;
-    add_stats(st, &bst);
+    sp_cli_add_stats(st, &bst);
     s = sp_hiro_put_lines(b->ctx, b->hiro, b->hiro_name, &ps, j0, j0 + k - 1, &b->at);
     if (!s)
         s = sp_fringe_rows(b->ctx, b->d, &ps, j0, k, b->rows);

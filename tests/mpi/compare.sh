@@ -5,6 +5,11 @@
 #   render  the built-in tumbling cubes, frames 0-4 (uneven over 2 and 3
 #           ranks), small display; every file, and index.html without its
 #           stage timings (wall-clock times differ from run to run);
+#           then fewer frames than ranks (the ranks share each frame's
+#           scanplanes, render_share.c): one frame on 2 and 3 ranks, streamed
+#           on 3, streamed in 3 rounds of bands on 2, two boxes that begin a
+#           rank's band after an empty line, and 2 frames of a 2-line
+#           display on 3 ranks (a rank with no lines);
 #   fringe  a frame's point file -> .npy .png .raw + sidecars and --field,
 #           16 scanplanes (uneven blocks), and 2 scanplanes on 3 ranks (a
 #           rank with no work).
@@ -27,10 +32,10 @@ small="--set preset=mark1 --set scanplanes=16 --set samples=4096"
 fail=0
 
 # files of $1 and $2 identical (index.html without its timings)
-same_tree() {
-  local a=$1 b=$2 f n
+same_tree() { # A B [MIN_FILES]
+  local a=$1 b=$2 min=${3:-10} f n
   n=$(ls "$a" | wc -l)
-  [ "$n" -gt 10 ] || { echo "FAIL: $a holds only $n files"; return 1; }
+  [ "$n" -gt "$min" ] || { echo "FAIL: $a holds only $n files"; return 1; }
   [ "$(ls "$a")" = "$(ls "$b")" ] || { echo "FAIL: $a and $b hold other files"; diff <(ls "$a") <(ls "$b") | head; return 1; }
   for f in $(ls "$a"); do
     if [ "$f" = index.html ]; then
@@ -56,6 +61,46 @@ for run in 1:2 2:1 3:2; do
     same_tree plain r${np}t$th || fail=1
   }
 done
+
+# fewer frames than ranks: the frame's scanplanes shared (render_share.c)
+one() { # NAME FRAMES DISPLAY EXTRA... (ranks: $nps)
+  local name=$1 frames=$2 disp=$3
+  shift 3
+  "$sp" render -o ${name}_plain --frames $frames $disp --threads 2 -q "$@"
+  for np in ${nps:-2 3}; do
+    mpi $np "$sp" render -o ${name}_$np --frames $frames $disp --threads 1 "$@" 2>${name}_$np.log ||
+      { echo "FAIL: $name on $np ranks"; cat ${name}_$np.log; fail=1; continue; }
+    grep -q "scanplanes shared by the MPI processes" ${name}_$np.log ||
+      { echo "FAIL: $name on $np ranks did not share the scanplanes"; cat ${name}_$np.log; fail=1; }
+    same_tree ${name}_plain ${name}_$np 5 || fail=1
+  done
+}
+one one1 2 "$small"
+nps=3 one one1s 2 "$small" --stream
+# Mark I lines, bands of 16: the streamed run takes 3 rounds of bands on 2
+# ranks
+nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=70 --set samples=32768" --stream --no-preview
+# a box whose first line (8 at y = -3, 6 at y = -1) begins the band of rank
+# 1 (of 2; of 3) after an empty line: rank 0 must name the scanplane in the
+# point file
+box() {
+  cat >box$1.yaml <<EOF
+display: {preset: mark1, scanplanes: 16, samples: 4096, scanplane_spacing_mm: 1}
+lights: [{ambient: 1.0}]
+objects:
+  - model: {shape: box, size: [8, 5, 8]}
+    transform: [{rotate: {axis: y, deg: 30}}, {translate: [0, $1, -36]}]
+    representation: wireframe
+EOF
+}
+box -3
+box -1
+nps=2 one edge2 0 "" box-3.yaml --no-preview
+nps=3 one edge3 0 "" box-1.yaml --no-preview --stream
+grep -q "^scanplane 8$" edge2_plain/frame_0000.hiro && grep -q "^scanplane 6$" edge3_plain/frame_0000.hiro ||
+  { echo "FAIL: the boxes do not begin where the bands do"; fail=1; }
+# 2 frames on 3 ranks, 2 lines (a rank with no lines)
+nps=3 one one2l 2-3 "--set preset=mark1 --set scanplanes=2 --set samples=4096" --allow-empty
 
 pts=plain/frame_0002.hiro
 fringe_into() { # DIR SCANPLANES THREADS LAUNCH...

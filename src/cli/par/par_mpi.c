@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 static int g_mpi, g_rank, g_size = 1;
@@ -21,6 +22,37 @@ static int g_mpi, g_rank, g_size = 1;
 static int launched(void)
 {
     return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK");
+}
+
+/* Wait for a request without spinning: OpenMPI's blocking calls poll
+ * with a busy loop, so a process that waits (for rank 0 to encode a shared
+ * frame, for the slowest rank of a round) would take a core from the
+ * processes still working, on a machine with as many cores as processes or
+ * fewer.  Test, then sleep 50 us growing to 2 ms between tests: under 2 ms
+ * late, and the waiting costs no CPU.  Only for waits on other processes'
+ * work: a transfer of data progresses only while MPI is called, so the
+ * gathers first meet (a barrier waited for so) and then move their data
+ * with the blocking calls, every process ready. */
+static int wait_idle(MPI_Request *req)
+{
+    long ns = 50000;
+    for (;;) {
+        int done = 0;
+        int rc = MPI_Test(req, &done, MPI_STATUS_IGNORE);
+        if (rc != MPI_SUCCESS || done)
+            return rc;
+        struct timespec t = {0, ns};
+        nanosleep(&t, NULL);
+        ns = ns < 2000000 ? ns * 2 : ns;
+    }
+}
+
+/* Every process has come here (collective), waited for without spinning. */
+static void meet(void)
+{
+    MPI_Request req;
+    if (MPI_Ibarrier(MPI_COMM_WORLD, &req) == MPI_SUCCESS)
+        wait_idle(&req);
 }
 
 int sp_par_begin(sp_context *ctx, int *argc, char ***argv)
@@ -54,7 +86,10 @@ int sp_par_end(int status)
         /* the exit status of every rank is the worst one's, so that mpirun
          * reports the failure whichever rank saw it */
         int worst = status;
-        MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        MPI_Request req;
+        if (MPI_Iallreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &req) ==
+            MPI_SUCCESS)
+            wait_idle(&req);
         MPI_Finalize();
         g_mpi = 0;
         return worst;
@@ -70,7 +105,10 @@ int sp_par_agree(sp_context *ctx, int failed)
     if (!g_mpi)
         return failed;
     int me = failed ? g_rank : INT_MAX, first = INT_MAX;
-    MPI_Allreduce(&me, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Request req;
+    if (MPI_Iallreduce(&me, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req) != MPI_SUCCESS ||
+        wait_idle(&req) != MPI_SUCCESS)
+        first = g_rank; /* MPI's default handler aborts the run before this */
     if (first == INT_MAX)
         return 0;
     char msg[sizeof ctx->error];
@@ -111,6 +149,7 @@ sp_status sp_par_gather_floats(sp_context *ctx, const float *mine, const size_t 
     }
     /* rank 0's own share may already lie in place (mine == all) */
     const void *send = g_rank == 0 && mine == all ? MPI_IN_PLACE : (const void *)mine;
+    meet();
     int rc = MPI_Gatherv(send, n[g_rank], MPI_FLOAT, all, n, at, MPI_FLOAT, 0, MPI_COMM_WORLD);
     free(n);
     free(at);
@@ -127,6 +166,7 @@ sp_status sp_par_gather_bytes(sp_context *ctx, const void *mine, size_t len, cha
     unsigned long long mylen = len, *all = NULL;
     if (g_rank == 0 && !(all = calloc((size_t)g_size, sizeof *all)))
         return sp_fail(ctx, SP_ERR_NOMEM, "out of memory");
+    meet();
     MPI_Gather(&mylen, 1, MPI_UNSIGNED_LONG_LONG, all, 1, MPI_UNSIGNED_LONG_LONG, 0,
                MPI_COMM_WORLD);
     if (g_rank > 0) {
