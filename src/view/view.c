@@ -184,6 +184,50 @@ static double pupil_step_limit(const spv_geom *g)
     return fmin(0.5 / f_max, g->pupil / 32.0);
 }
 
+/* Smallest k >= v with no prime factor above 5. */
+static long smooth_long(double v)
+{
+    for (long n = v < 1 ? 1 : (long)ceil(v);; n++) {
+        long r = n;
+        while (r % 2 == 0)
+            r /= 2;
+        while (r % 3 == 0)
+            r /= 3;
+        while (r % 5 == 0)
+            r /= 5;
+        if (r == 1)
+            return n;
+    }
+}
+
+/* The pupil FFT length Q >= qmin, as qk ql: ql a power of two, qk 2-3-5
+ * smooth (so Q is too, for the direct path's full FFT).  The fast path
+ * needs only the P ~ pupil / dp outputs of the pupil grid, and computes
+ * them as qk FFTs of length ql plus qk P twiddled sums (view_fast.c): the
+ * split minimises its cost, about 2 Q + qk P operations (measured: FFTW's
+ * time per point was nearly the same for ql 512..2048 and 1.5 times more
+ * at 4096, out of the first-level cache; a twiddled sum costs about half
+ * a point).  Q overshoots qmin by a few percent at most, which only makes
+ * the pupil step finer than the limit. */
+static void pupil_length(const spv_geom *g, double qmin, int *qk, int *ql)
+{
+    double p_est = g->pupil * qmin / (g->M * g->pitch) + 1.0;
+    double best = INFINITY;
+    *qk = (int)fmin(smooth_long(0.5 * qmin), 1 << 28); /* if none fits: refused later */
+    *ql = 2;
+    for (long l = 2; l <= 2.0 * qmin; l *= 2) {
+        if (l < 0.25 * p_est && 2 * l <= qmin)
+            continue;
+        long k = smooth_long(qmin / (double)l);
+        double cost = (l > 2048 ? 3.0 : 2.0) * (double)(k * l) + (double)k * p_est;
+        if (k * l >= (1L << 28) || cost >= best)
+            continue;
+        best = cost;
+        *qk = (int)k;
+        *ql = (int)l;
+    }
+}
+
 /* Pupil grid for a given FFT length q: step, samples, first sample. */
 static sp_status set_pupil_grid(sp_context *ctx, spv_geom *g, int q)
 {
@@ -232,12 +276,13 @@ static sp_status choose_band(sp_context *ctx, const sp_display *d, const sp_view
      * shorten the step to the limit of the widened span and snap again
      * (the widening shrinks with the step, so this settles at once). */
     for (int tries = 0; tries < 8; tries++) {
-        /* a 2-3-5 smooth length, not the next power of two: that could
+        /* a length just above qmin, not the next power of two: that could
          * halve the step for nothing, and the step sets every view's cost */
         double qmin = fmax(period / step, (double)g->nb);
         if (qmin >= (1 << 28))
             return sp_fail(ctx, SP_ERR_RANGE, "view: pupil sampling too fine (%g mm)", step);
-        if ((s = set_pupil_grid(ctx, g, spv_smooth_even(qmin))))
+        pupil_length(g, qmin, &g->qk, &g->ql);
+        if ((s = set_pupil_grid(ctx, g, g->qk * g->ql)))
             return s;
         g->xf_lo = lo;
         g->xf_hi = hi;
@@ -342,7 +387,7 @@ void spv_band_factors(const spv_geom *g, double complex *S)
         double kz_phase = 2.0 * M_PI * g->ze * (sqrt(inv_l2 - f * f) - 1.0 / g->lambda);
         double ph = -2.0 * M_PI * (m * g->df) * g->x_first + kz_phase +
                     2.0 * M_PI * ((m - g->m_c) * g->df) * g->p0;
-        S[j] = (g->a_ref / g->M) * cexp(I * ph);
+        S[j] = (g->a_ref / g->M) * (cos(ph) + I * sin(ph)); /* one sincos */
     }
 }
 

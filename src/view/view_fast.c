@@ -6,7 +6,7 @@
  * samples), I_j(x_c) = | sum_q K(c, q) G_j(q) |^2 with
  *     K(c, q) = dp exp(i (2 pi f_c (p_q - X_e) - k (r_cq - r_c0))),
  *     r_cq = sqrt((p_q - x_c)^2 + (Z_e - z_f)^2),
- * G_j the baseband pupil field of line j.  Two things change:
+ * G_j the baseband pupil field of line j.  Three things change:
  *
  * 1. Sharing.  The zero-padded spectrum of a line (the r2c FFT of M >= 2 N
  *    samples, the largest single cost of a view) depends only on the line
@@ -14,35 +14,52 @@
  *    computed once per line for all the views.  Views with the same pupil
  *    (a focus sweep) also share the band selection and the pupil FFT.
  *
- * 2. The eye's sum as a convolution.  The per-column phase r_c0 does not
+ * 2. The pupil field, pruned.  Of the length-Q inverse DFT that carries
+ *    the band to the pupil grid (period M pitch, 92 mm for Mark I) only the
+ *    P samples across the pupil (3 mm) are used.  With Q = qk ql (ql a
+ *    power of two, spv_geom) and the input index n = qk n1 + r:
+ *        G_q = sum_{r < qk} e^{i 2 pi r q / Q} Y_r[q mod ql],
+ *        Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql},
+ *    qk FFTs of length ql on the decimated band (one strided FFTW plan) and
+ *    qk P twiddled sums: the first step of Cooley-Tukey with the second
+ *    step evaluated at the outputs used only.  Exact (a reordering of the
+ *    same sum); for Mark I 10 x 2048 points plus 10 x 667 sums instead of
+ *    one FFT of 20250 (2.5-3 times faster).
+ *
+ * 3. The eye's sum as a convolution.  The per-column phase r_c0 does not
  *    change |.|^2; without it K depends on x_c - p_q only:
  *        a_c = sum_q W_q h(x_c - p_q),  W_q = dp exp(i 2 pi f_c (p_q - X_e)) G_q,
  *        h(s) = exp(-i k (sqrt(s^2 + L^2) - L)),  L = Z_e - z_f.
  *    The columns are m pupil steps apart (spv_geom.conv_m: the automatic
  *    span is widened, by less than a step per column, to make it so), so
- *    with t = c m + P - 1 - q the sum is a linear convolution of W (P
- *    samples) with h_t = h(x_0 - p_{P-1} + t dp), t < L_h = (C - 1) m + P,
- *    read at every m-th output.  It is evaluated by FFT: length F = m F'
- *    >= L_h (F' >= C, 2-3-5 smooth), X = FFT_F(W), Z_k = X_k H_k with
- *    H = FFT_F(h) e^{i 2 pi k (P - 1) / F} / F, and the outputs t = P - 1 +
- *    c m are the inverse DFT of length F' of the folded spectrum
- *    Y_k' = sum_l Z_{k' + l F'} (decimation in frequency: e^{i 2 pi (k' +
- *    l F') c m / F} = e^{i 2 pi k' c / F'}).  A circular convolution of
- *    length F >= L_h equals the linear one on the outputs used (their lags
- *    t - q lie in [0, L_h)), so nothing is approximated: the results equal
- *    the direct sum to rounding (measured: largest difference 6e-11 of the
- *    image maximum, most of it the float rounding of the images;
- *    tests/view/test_view_fast.c).
+ *    with q = m q1 + r the sum splits into m polyphase convolutions,
+ *        a_c = sum_{r < m} sum_{q1} W_{m q1 + r} g_r[c - q1],
+ *        g_r[u] = h_{m u + P - 1 - r},  h_t = h(x_0 - p_{P-1} + t dp),
+ *    t in [0, L_h), L_h = (C - 1) m + P, each a circular convolution of
+ *    length Fp >= C - 1 + ceil(P / m) (2-3-5 smooth): the m transforms of
+ *    the components of W (one strided FFTW plan on W padded to F = m Fp),
+ *    times the kernel's, H_r = FFT(g_r) / Fp (per view), summed over r,
+ *    and one inverse FFT of length Fp gives the C columns.  A circular
+ *    convolution of that length equals the linear one on the outputs used
+ *    (their lags u lie in [C - Fp, C) without overlap), so nothing is
+ *    approximated: the results equal the direct sum to rounding (measured:
+ *    largest difference 6e-11 of the image maximum, most of it the float
+ *    rounding of the images; tests/view/test_view_fast.c, and every split
+ *    of the pupil transform in tests/view/test_view_pruned.c).
  *
- * Cost per line, Mark I at 600 mm (M = 92160, Q = 32768, P ~ 1070, 793
- * columns, m ~ 17): one r2c of M shared, then per view a pupil FFT of Q
- * and a convolution FFT of F ~ 17k plus one of F' ~ 1k, instead of the
- * direct path's cols x P kernel (845k sincos per view) and 845k complex
- * multiply-adds per line.  Figures: `scanplane bench`, docs/view.md.
+ * Plans are taken from the process's cache (view_plans.c): planning even
+ * with FFTW_ESTIMATE cost as much as a view's per-eye work.
+ *
+ * Cost per line, Mark I at 600 mm (M = 92160, Q = 20480 = 10 x 2048,
+ * P = 667, 793 columns, m = 10, Fp = 864): one r2c of M shared, then per
+ * view the band's nb ~ 11000 products, 10 FFTs of 2048 and 6670 twiddled
+ * products, 10 FFTs of 864, 8640 products and one FFT of 864, instead of
+ * the direct path's cols x P kernel (529k sincos per view) and 529k
+ * complex multiply-adds per line.  Figures: `scanplane bench`, docs/view.md.
  *
  * References: the angular spectrum and the imaging model in view.c;
- * decimation in frequency, e.g. Oppenheim & Schafer, "Discrete-Time Signal
- * Processing", 9.3.
+ * Cooley-Tukey and its pruning, polyphase decomposition, e.g. Oppenheim &
+ * Schafer, "Discrete-Time Signal Processing", 9.3-9.5 and 4.7.
  */
 #include "view/view_internal.h"
 
@@ -67,21 +84,31 @@ static int smooth_int(double v)
     }
 }
 
-/* An FFTW plan of one kind and length, shared by the views that need it. */
+/* An FFTW plan from the process's cache (view_plans.c). */
 typedef struct fast_plan {
-    int kind; /* 0: backward out of place (pupil), 1: forward out of place
-                 (convolution), 2: backward in place (fold)                */
-    int n;
     fftw_plan plan;
+    int owned;
 } fast_plan;
+
+/* A run of band bins b0 .. b0 + n - 1 whose spectrum values are
+ * T[t0 + dir (b - b0)] (conjugated when dir < 0: bins m mod M above M/2)
+ * and whose pupil FFT slots slot0 + (b - b0) do not wrap. */
+typedef struct band_run {
+    int b0, n, dir;
+    long t0, slot0;
+} band_run;
+
+#define MAX_RUNS 8 /* nb <= Q < M: the band meets each of 0, M/2, M at most
+                      once and the slots wrap at most once                 */
 
 /* One view. */
 typedef struct fast_view {
     const spv_geom *g;
     int pupil;              /* index of the pupil group whose field it uses */
     int F, Fp;              /* convolution length F = m Fp, fold length Fp  */
-    double complex *H;      /* F: FFT(h) e^{i 2 pi k (P - 1) / F} / F        */
-    fftw_plan fwd, inv;
+    double complex *H;      /* m rows of Fp: FFT_Fp(g_r) / Fp, the polyphase
+                               components of the eye's kernel               */
+    fftw_plan fwd, inv;     /* m strided forward DFTs of Fp; inverse of Fp  */
     float *img;
 } fast_view;
 
@@ -89,18 +116,20 @@ typedef struct fast_view {
 typedef struct fast_pupil {
     const spv_geom *g;      /* the first view of the group                 */
     double complex *S;      /* nb band factors                             */
-    long *bin;              /* nb: index into the r2c spectrum, negative for
-                               the conjugate of bin -bin (m mod M > M/2)    */
+    band_run run[MAX_RUNS]; /* where the band's bins come from and go      */
+    int nrun;
     double complex *carrier;/* P: dp exp(i 2 pi f_c (p_q - X_e))           */
-    long slot0;             /* pupil FFT slot of band bin 0 ((m_lo - m_c) mod Q) */
-    fftw_plan c2c;
+    double complex *tw;     /* qk x P: exp(i 2 pi r q / Q), shared by the groups
+                               of one (Q, qk, P); owned when tw_owner       */
+    int tw_owner;
+    fftw_plan many;         /* qk DFTs of length ql, input stride qk        */
 } fast_pupil;
 
 typedef struct fast_job {
     int n, npupil, nplan, nwork;
     fast_view *v;
     fast_pupil *pu;
-    fast_plan *plans;
+    fast_plan *plans;       /* every plan taken, to release               */
     fftw_plan r2c;
     const spv_geom *g0;     /* common M, N, rows                           */
     int Qmax, Fmax, Fpmax, Pmax;
@@ -138,42 +167,39 @@ static inline double complex cmul(double complex a, double complex b)
 static int same_pupil(const spv_geom *a, const spv_geom *b)
 {
     return a->xe == b->xe && a->ze == b->ze && a->pupil == b->pupil && a->Q == b->Q &&
-           a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo && a->nb == b->nb &&
+           a->qk == b->qk && a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo && a->nb == b->nb &&
            a->m_c == b->m_c && a->virtual_only == b->virtual_only;
 }
 
-static fftw_plan plan_for(fast_job *j, int kind, int n, fftw_complex *in, fftw_complex *out)
+static fftw_plan plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
 {
-    for (int i = 0; i < j->nplan; i++)
-        if (j->plans[i].kind == kind && j->plans[i].n == n)
-            return j->plans[i].plan;
-    fftw_plan p = fftw_plan_dft_1d(n, in, kind == 2 ? in : out,
-                                   kind == 1 ? FFTW_FORWARD : FFTW_BACKWARD, FFTW_ESTIMATE);
-    if (p) {
-        j->plans[j->nplan].kind = kind;
-        j->plans[j->nplan].n = n;
-        j->plans[j->nplan++].plan = p;
-    }
-    return p;
+    fast_plan *p = &j->plans[j->nplan];
+    if ((p->plan = spv_fftw_plan(kind, n, howmany, &p->owned)))
+        j->nplan++;
+    return p->plan;
 }
 
-/* h on the convolution grid, transformed, with the fold's output shift. */
+/* The polyphase components of the eye's kernel, transformed:
+ *     g_r[u] = h_{m u + P - 1 - r},  h_t = h(s0 + t dp) for 0 <= t < L_h
+ * (0 elsewhere), u in [C - Fp, C) stored at u mod Fp, and
+ * H_r = FFT_Fp(g_r) / Fp, with the forward plan of length Fp, one row at
+ * a time (setup only). */
 static int fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
-                            fftw_complex *buf2)
+                            fftw_plan row_fwd)
 {
-    int m = g->conv_m, L = (g->cols - 1) * m + g->P;
-    double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / g->cols;
+    int m = g->conv_m, C = g->cols, Lh = (C - 1) * m + g->P;
+    double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / C;
     double s0 = x0 - (g->p0 + (g->P - 1) * g->dp);
-    for (int t = 0; t < v->F; t++) {
-        double s = s0 + t * g->dp;
-        /* k (sqrt(s^2 + L^2) - L) written without cancellation */
-        double ph = -g->k * s * s / (hypot(s, g->lprime) + g->lprime);
-        buf[t] = t < L ? cexp(I * ph) : 0;
-    }
-    fftw_execute_dft(v->fwd, buf, buf2);
-    for (int k = 0; k < v->F; k++) {
-        double ph = 2.0 * M_PI * (double)k * (g->P - 1) / v->F;
-        v->H[k] = buf2[k] * cexp(I * ph) / v->F;
+    for (int r = 0; r < m; r++) {
+        for (int k = 0; k < v->Fp; k++) {
+            long u = k < C ? k : k - (long)v->Fp;
+            long t = m * u + g->P - 1 - r;
+            double s = s0 + (double)t * g->dp;
+            /* k (sqrt(s^2 + L^2) - L) written without cancellation */
+            double ph = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
+            buf[k] = t >= 0 && t < Lh ? (cos(ph) + I * sin(ph)) / v->Fp : 0;
+        }
+        fftw_execute_dft(row_fwd, buf, v->H + (size_t)r * v->Fp);
     }
     return 1;
 }
@@ -181,44 +207,82 @@ static int fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
 static void job_free(fast_job *j)
 {
     for (int i = 0; i < j->nplan; i++)
-        fftw_destroy_plan(j->plans[i].plan);
-    if (j->r2c)
-        fftw_destroy_plan(j->r2c);
+        spv_fftw_release(j->plans[i].plan, j->plans[i].owned);
     for (int i = 0; j->v && i < j->n; i++)
         fftw_free(j->v[i].H);
     for (int i = 0; j->pu && i < j->npupil; i++) {
         free(j->pu[i].S);
-        free(j->pu[i].bin);
         free(j->pu[i].carrier);
+        if (j->pu[i].tw_owner)
+            free(j->pu[i].tw);
     }
     free(j->v);
     free(j->pu);
     free(j->plans);
 }
 
-static int setup_pupil(fast_pupil *pu, const spv_geom *g)
+/* Spectrum index of band bin b, and whether it is the conjugate half. */
+static long band_t_index(const spv_geom *g, int b, int *conj)
+{
+    long i = (g->m_lo + b) % g->M;
+    i = i < 0 ? i + g->M : i;
+    *conj = i > g->M / 2; /* bin 0 and M/2 are never conjugated */
+    return *conj ? g->M - i : i;
+}
+
+/* Cut the band into runs of contiguous spectrum indices and slots. */
+static int band_runs(const spv_geom *g, band_run *run)
+{
+    long slot = (g->m_lo - g->m_c) % g->Q;
+    slot = slot < 0 ? slot + g->Q : slot;
+    int nrun = 0;
+    for (int b = 0; b < g->nb; b++, slot = slot + 1 == g->Q ? 0 : slot + 1) {
+        int conj;
+        long t = band_t_index(g, b, &conj);
+        band_run *r = nrun ? &run[nrun - 1] : NULL;
+        if (r && slot != 0 && r->dir == (conj ? -1 : 1) &&
+            t == r->t0 + (long)r->dir * r->n) {
+            r->n++;
+            continue;
+        }
+        if (nrun == MAX_RUNS)
+            return -1;
+        run[nrun++] = (band_run){b, 1, conj ? -1 : 1, t, slot};
+    }
+    return nrun;
+}
+
+/* exp(i 2 pi r q / Q) for r < qk, q < P: the twiddles of the pruned
+ * pupil transform (angles reduced exactly: r q mod Q in integers). */
+static double complex *pupil_twiddles(const spv_geom *g)
+{
+    double complex *tw = malloc(sizeof *tw * (size_t)g->qk * (size_t)g->P);
+    for (int r = 0; tw && r < g->qk; r++)
+        for (int q = 0; q < g->P; q++)
+            tw[(size_t)r * g->P + q] =
+                cexp(I * (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q));
+    return tw;
+}
+
+static int setup_pupil(fast_job *j, fast_pupil *pu, const spv_geom *g)
 {
     pu->g = g;
     size_t nb = (size_t)(g->nb > 0 ? g->nb : 1);
     pu->S = malloc(sizeof *pu->S * nb);
-    pu->bin = malloc(sizeof *pu->bin * nb);
     pu->carrier = malloc(sizeof *pu->carrier * (size_t)g->P);
-    if (!pu->S || !pu->bin || !pu->carrier)
+    if (!pu->S || !pu->carrier || (pu->nrun = band_runs(g, pu->run)) < 0)
         return 0;
     spv_band_factors(g, pu->S);
-    for (int b = 0; b < g->nb; b++) {
-        long i = (g->m_lo + b) % g->M;
-        i = i < 0 ? i + g->M : i;
-        pu->bin[b] = i <= g->M / 2 ? i : -(g->M - i); /* bin 0 is never conjugated */
-    }
-    pu->slot0 = (g->m_lo - g->m_c) % g->Q;
-    if (pu->slot0 < 0)
-        pu->slot0 += g->Q;
     for (int q = 0; q < g->P; q++) {
         double p = g->p0 + q * g->dp;
         pu->carrier[q] = g->dp * cexp(I * 2.0 * M_PI * g->f_c * (p - g->xe));
     }
-    return 1;
+    for (fast_pupil *o = j->pu; o < pu && !pu->tw; o++)
+        if (o->g->Q == g->Q && o->g->qk == g->qk && o->g->P == g->P)
+            pu->tw = o->tw;
+    if (!pu->tw)
+        pu->tw_owner = (pu->tw = pupil_twiddles(g)) != NULL;
+    return pu->tw != NULL;
 }
 
 /* Groups, lengths, plans and kernels; on the calling thread (FFTW's
@@ -231,8 +295,7 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
     j->g0 = &geoms[0];
     j->v = calloc((size_t)n, sizeof *j->v);
     j->pu = calloc((size_t)n, sizeof *j->pu);
-    j->plans = calloc((size_t)(3 * n + 1), sizeof *j->plans);
-    fftw_complex *buf = NULL;
+    j->plans = calloc((size_t)(4 * n + 1), sizeof *j->plans); /* 4 per view; r2c */
     int ok = j->v && j->pu && j->plans;
     for (int i = 0; ok && i < n; i++) {
         const spv_geom *g = &geoms[i];
@@ -245,7 +308,7 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
                 v->pupil = k;
         if (v->pupil < 0) {
             v->pupil = j->npupil++;
-            ok = setup_pupil(&j->pu[v->pupil], g);
+            ok = setup_pupil(j, &j->pu[v->pupil], g);
         }
         v->Fp = smooth_int(g->cols - 1 + ceil((double)g->P / g->conv_m));
         v->F = g->conv_m * v->Fp;
@@ -254,30 +317,25 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
         j->Fpmax = v->Fp > j->Fpmax ? v->Fp : j->Fpmax;
         j->Pmax = g->P > j->Pmax ? g->P : j->Pmax;
     }
-    size_t nbuf = (size_t)(j->Fmax > j->Qmax ? j->Fmax : j->Qmax);
-    fftw_complex *buf2 = NULL;
+    fftw_complex *buf = NULL;
     if (ok)
-        ok = (buf = fftw_malloc(sizeof(fftw_complex) * nbuf)) &&
-             (buf2 = fftw_malloc(sizeof(fftw_complex) * nbuf));
-    for (int i = 0; ok && i < j->npupil; i++)
-        ok = (j->pu[i].c2c = plan_for(j, 0, j->pu[i].g->Q, buf, buf2)) != NULL;
+        ok = (buf = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax)) != NULL;
+    /* the plans come from the process's cache (view_plans.c) */
+    for (int i = 0; ok && i < j->npupil; i++) {
+        const spv_geom *g = j->pu[i].g;
+        ok = (j->pu[i].many = plan_for(j, SPV_PLAN_STRIDED_BACKWARD, g->ql, g->qk)) != NULL;
+    }
     for (int i = 0; ok && i < n; i++) {
         fast_view *v = &j->v[i];
         v->H = fftw_malloc(sizeof(fftw_complex) * (size_t)v->F);
-        v->fwd = v->H ? plan_for(j, 1, v->F, buf, buf2) : NULL;
-        v->inv = v->fwd ? plan_for(j, 2, v->Fp, buf, buf) : NULL;
-        ok = v->inv && fill_conv_kernel(v->g, v, buf, buf2);
+        int m = v->g->conv_m;
+        v->fwd = v->H ? plan_for(j, SPV_PLAN_STRIDED_FORWARD, v->Fp, m) : NULL;
+        v->inv = v->fwd ? plan_for(j, SPV_PLAN_BACKWARD_INPLACE, v->Fp, 1) : NULL;
+        fftw_plan row = v->inv ? plan_for(j, SPV_PLAN_FORWARD, v->Fp, 1) : NULL;
+        ok = row && fill_conv_kernel(v->g, v, buf, row);
     }
-    fftw_free(buf2);
-    if (ok) {
-        double *rin = fftw_malloc(sizeof(double) * (size_t)j->g0->M);
-        fftw_complex *rout = fftw_malloc(sizeof(fftw_complex) * (size_t)(j->g0->M / 2 + 1));
-        ok = rin && rout;
-        if (ok)
-            ok = (j->r2c = fftw_plan_dft_r2c_1d(j->g0->M, rin, rout, FFTW_ESTIMATE)) != NULL;
-        fftw_free(rin);
-        fftw_free(rout);
-    }
+    if (ok)
+        ok = (j->r2c = plan_for(j, SPV_PLAN_R2C, j->g0->M, 1)) != NULL;
     fftw_free(buf);
     if (!ok) {
         job_free(j);
@@ -318,30 +376,63 @@ static int work_alloc(fast_work *w, const fast_job *j)
     return 1;
 }
 
+/* The band of group pu times its factors S into the slots of gin. */
+static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftw_complex *gin)
+{
+    for (int k = 0; k < pu->nrun; k++) {
+        const band_run *r = &pu->run[k];
+        const double *s = (const double *)(pu->S + r->b0);
+        double *out = (double *)(gin + r->slot0);
+        const double *t = (const double *)(T + r->t0);
+        long step = 2 * (long)r->dir;
+        double sg = r->dir; /* conjugate the mirrored half */
+        for (int b = 0; b < r->n; b++) {
+            double tr = t[step * b], ti = sg * t[step * b + 1];
+            out[2 * b] = tr * s[2 * b] - ti * s[2 * b + 1];
+            out[2 * b + 1] = tr * s[2 * b + 1] + ti * s[2 * b];
+        }
+    }
+}
+
+/* W += tw_r Y_r over the pupil samples q (Y_r periodic with period ql). */
+static void add_twiddled(const double *tw, const double *y, int ql, int P, double *W)
+{
+    for (int q0 = 0; q0 < P; q0 += ql) {
+        int n = P - q0 < ql ? P - q0 : ql;
+        const double *a = tw + 2 * q0;
+        double *o = W + 2 * q0;
+#pragma omp simd
+        for (int q = 0; q < n; q++) {
+            double yr = y[2 * q], yi = y[2 * q + 1], ar = a[2 * q], ai = a[2 * q + 1];
+            o[2 * q] += yr * ar - yi * ai;
+            o[2 * q + 1] += yr * ai + yi * ar;
+        }
+    }
+}
+
 /* The pupil field of group pu for the line whose spectrum is w->T, times
- * the carrier and dp: W_q of the convolution.  The band goes into nb slots
- * of gin from slot0 on (modulo Q) and is cleared again after the FFT. */
+ * the carrier and dp: W_q of the convolution.  Only the P pupil samples of
+ * the length-Q inverse DFT are needed: with Q = qk ql and the input index
+ * n = qk n1 + r,
+ *     G_q = sum_{r < qk} e^{i 2 pi r q / Q} Y_r[q mod ql],
+ *     Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql}
+ * (decimation in time, Cooley-Tukey's first step, with the second step's
+ * qk-point DFTs evaluated only at the P outputs used). */
 static void pupil_field(const fast_pupil *pu, fast_work *w, fftw_complex *gin,
                         fftw_complex *W)
 {
     const spv_geom *g = pu->g;
-    long slot = pu->slot0;
-    for (int b = 0; b < g->nb; b++) {
-        long i = pu->bin[b];
-        double complex t = i >= 0 ? w->T[i] : conj(w->T[-i]);
-        gin[slot] = cmul(t, pu->S[b]);
-        if (++slot == g->Q)
-            slot = 0;
-    }
-    fftw_execute_dft(pu->c2c, gin, w->gout);
-    slot = pu->slot0;
-    for (int b = 0; b < g->nb; b++) {
-        gin[slot] = 0;
-        if (++slot == g->Q)
-            slot = 0;
-    }
+    band_into_slots(pu, w->T, gin);
+    fftw_execute_dft(pu->many, gin, w->gout);
+    for (int k = 0; k < pu->nrun; k++)
+        memset(gin + pu->run[k].slot0, 0, sizeof(fftw_complex) * (size_t)pu->run[k].n);
+    double *acc = (double *)W;
+    memset(acc, 0, sizeof(double) * 2 * (size_t)g->P);
+    for (int r = 0; r < g->qk; r++)
+        add_twiddled((const double *)(pu->tw + (size_t)r * g->P),
+                     (const double *)(w->gout + (size_t)r * g->ql), g->ql, g->P, acc);
     for (int q = 0; q < g->P; q++)
-        W[q] = cmul(w->gout[q], pu->carrier[q]);
+        W[q] = cmul(W[q], pu->carrier[q]);
 }
 
 /* One view of one line: convolution, fold, inverse, |.|^2 into row j. */
@@ -353,7 +444,8 @@ static void view_row(const fast_view *v, fast_work *w, const fftw_complex *W, in
         memset(w->xin + g->P, 0, sizeof(fftw_complex) * (size_t)(w->xlen - g->P));
     w->xlen = g->P;
     fftw_execute_dft(v->fwd, w->xin, w->xout);
-    /* fold: Y_k = sum_l X_{k + l F'} H_{k + l F'}, contiguous inner loops */
+    /* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase
+     * component of W (stride m): contiguous inner loops */
     const double *x = (const double *)w->xout, *h = (const double *)v->H;
     double *y = (double *)w->Y;
     memset(y, 0, sizeof(double) * 2 * (size_t)v->Fp);

@@ -32,7 +32,9 @@ typedef struct spv_geom {
     long m_lo, m_c;       /* first and centre band bin (t frequency m df)    */
     int nb;               /* band bins                                       */
     double f_c;           /* carrier of the centre bin (U frequency)         */
-    int Q;                /* pupil FFT length                                */
+    int Q;                /* pupil FFT length, Q = qk ql                     */
+    int qk, ql;           /* the fast path's pruned pupil transform: qk DFTs of
+                             length ql (a power of two) on the decimated band */
     double dp, p0;        /* pupil step and first pupil sample (mm)          */
     int P;                /* pupil samples                                   */
     int conv_m;           /* column spacing = conv_m pupil steps exactly (the
@@ -52,6 +54,19 @@ sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int wit
                           spv_plan **out);
 void spv_plan_destroy(spv_plan *p);
 const spv_geom *spv_plan_geom(const spv_plan *p);
+
+/* FFTW plans kept for the process (view_plans.c); *owned: the caller
+ * must spv_fftw_release it (only when the cache is full). */
+typedef enum spv_plan_kind {
+    SPV_PLAN_R2C,              /* real n -> n/2 + 1, out of place           */
+    SPV_PLAN_STRIDED_BACKWARD, /* howmany DFTs of length n, input stride
+                                  howmany (decimated), output rows of n     */
+    SPV_PLAN_STRIDED_FORWARD,  /* the same, forward                         */
+    SPV_PLAN_FORWARD,          /* length n, out of place                    */
+    SPV_PLAN_BACKWARD_INPLACE  /* length n                                  */
+} spv_plan_kind;
+fftw_plan spv_fftw_plan(spv_plan_kind kind, int n, int howmany, int *owned);
+void spv_fftw_release(fftw_plan p, int owned);
 
 /* Spectral helpers shared with the fast path. */
 /* Bin m of the zero-padded line spectrum T (r2c, length M), periodic in m. */
