@@ -13,12 +13,14 @@
  *
  * Plans are made on scratch arrays from fftw_malloc and executed with
  * FFTW's new-array interface on fftw_malloc'd buffers (same alignment).
- * FFTW's planner is not thread-safe: planning happens under one critical
- * section (the views' own calls; other FFTW users in the process must not
- * plan at the same time, as before).
+ * FFTW's planner is not thread-safe: planning happens under one mutex
+ * (the views' own calls; other FFTW users in the process must not plan at
+ * the same time, as before).  A named OpenMP critical section would export
+ * its lock symbol from the shared library.
  */
 #include "view/view_internal.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 
 #define SPV_PLAN_CACHE 64
@@ -31,6 +33,7 @@ typedef struct cached_plan {
 
 static cached_plan cache[SPV_PLAN_CACHE];
 static int ncached;
+static pthread_mutex_t planner = PTHREAD_MUTEX_INITIALIZER;
 
 static fftw_plan make_plan(spv_plan_kind kind, int n, int howmany)
 {
@@ -68,18 +71,17 @@ fftw_plan spv_fftw_plan(spv_plan_kind kind, int n, int howmany, int *owned)
 {
     fftw_plan p = NULL;
     *owned = 0;
-#pragma omp critical(spv_fftw_planner)
-    {
-        for (int i = 0; i < ncached && !p; i++)
-            if (cache[i].kind == kind && cache[i].n == n && cache[i].howmany == howmany)
-                p = cache[i].plan;
-        if (!p && (p = make_plan(kind, n, howmany))) {
-            if (ncached < SPV_PLAN_CACHE)
-                cache[ncached++] = (cached_plan){kind, n, howmany, p};
-            else
-                *owned = 1;
-        }
+    pthread_mutex_lock(&planner);
+    for (int i = 0; i < ncached && !p; i++)
+        if (cache[i].kind == kind && cache[i].n == n && cache[i].howmany == howmany)
+            p = cache[i].plan;
+    if (!p && (p = make_plan(kind, n, howmany))) {
+        if (ncached < SPV_PLAN_CACHE)
+            cache[ncached++] = (cached_plan){kind, n, howmany, p};
+        else
+            *owned = 1;
     }
+    pthread_mutex_unlock(&planner);
     return p;
 }
 
@@ -87,6 +89,7 @@ void spv_fftw_release(fftw_plan p, int owned)
 {
     if (!p || !owned)
         return;
-#pragma omp critical(spv_fftw_planner)
+    pthread_mutex_lock(&planner);
     fftw_destroy_plan(p);
+    pthread_mutex_unlock(&planner);
 }
