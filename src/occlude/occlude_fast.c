@@ -47,17 +47,23 @@
  *      representative vertices, shrunk by B and a rounding margin, lies in
  *      U(P) for every P of the group (aggregate()).
  *
- * Query, per group of up to 32 points within 0.5 mm (consecutive in Morton
- * order, at most 8 own polygons): a depth-first walk from the root, nearer
+ * Query, per group of up to 64 points within 0.5 mm (consecutive in Morton
+ * order, at most 16 own polygons): a depth-first walk from the root, nearer
  * boxes first, keeps a list C of intervals certain for every point of the
  * group (the points' common input gaps, then the aggregates of fact 2) and
  * a list of candidate masks.  A node is skipped when it lies wholly behind
  * every point, when its bound misses the group's window, or when its bound
  * lies inside C; a chain node wholly in front of the group that holds none
- * of the group's own masks adds its aggregate to C; a leaf that survives is
- * a candidate.  Then each point starts from C plus its own input gaps and
- * inserts the exact sp_mask_shadow of every candidate that is not its own:
- * the all-pairs loop restricted to the masks that can change the answer.
+ * of the group's own masks adds its aggregate to C (none below one that
+ * did); a leaf that survives is a candidate.  The candidates, sorted by
+ * position, form runs of consecutive chain masks (make_runs), cut into
+ * pieces that are case 2 of sp_mask_shadow for every point of the group and
+ * the rest (prepare_runs).  Then each point starts from C plus its own input
+ * gaps and adds, per fast piece, [min, max] of the projections of its
+ * vertices (the union of its masks' shadows, which abut at the shared ends,
+ * with the very values sp_mask_shadow computes), and the exact
+ * sp_mask_shadow of every other candidate that is not its own: the
+ * all-pairs loop restricted to the masks that can change the answer.
  * The window of a point is the hull of its input regions within its span
  * (the span when it has none), widened by 2 merge_tol: outside the hull the
  * hologram is occluded for it already (its input gaps), beyond the span it
@@ -67,8 +73,8 @@
  * Cost per scanplane: O(M log M) to build; per group O(k log M) nodes
  * where k is the number of places where the occluders' union has an edge
  * (silhouettes, the group's own neighbourhood); per point O(c) exact
- * shadows, c the group's candidates (typically 0-20, against the M masks of
- * the all-pairs loop).  Fully hidden groups stop as soon as C covers their
+ * projections, c the group's candidates (typically 10-40, against the M
+ * masks of the all-pairs loop), but one merge per run.  Fully hidden groups stop as soon as C covers their
  * spans, so the back halves of closed objects cost O(log M) per group.  The
  * worst case (every point behind a comb of M gaps) is the output size,
  * O(N M).  Memory: the tree (about 170 bytes per mask), 40 bytes per point
