@@ -204,6 +204,28 @@ static int grow_ints(int **p, int *cap, int n)
 
 #define proj occ_project
 
+/* The projection loop of the fast runs at the machine's vector width
+ * (chosen at run time).  Division and the other operations are IEEE-exact
+ * at every width and nothing here can be contracted into an FMA (a
+ * division stands between the product and the sum; C11 mode compiles with
+ * -ffp-contract=off anyway), so every clone gives the bits of
+ * occ_project. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
+#define OCC_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define OCC_CLONES
+#endif
+
+/* pj[k] = occ_project(px, pz, vx[k], vz[k]) for k < n, by the same
+ * operations in the same order. */
+OCC_CLONES static void project_all(double px, double pz, const double *restrict vx,
+                                   const double *restrict vz, double *restrict pj, int n)
+{
+    double npz = -pz;
+    for (int k = 0; k < n; k++)
+        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
+}
+
 /* fmin / fmax without the library call (no NaN reaches them). */
 static inline double dmin(double a, double b) { return a < b ? a : b; }
 static inline double dmax(double a, double b) { return a > b ? a : b; }
@@ -1053,10 +1075,8 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
     }
     size_t tests = 0;
     int nwild = t->nmask - t->ntree; /* wild: tested for all */
-    double px = p->px, pz = p->pz, npz = -pz, *pj = w->pj;
-    const double *vx = w->vx, *vz = w->vz;
-    for (int k = 0; k < w->nv; k++) /* the same operations as occ_project */
-        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
+    const double *pj = w->pj;
+    project_all(p->px, p->pz, w->vx, w->vz, w->pj, w->nv);
     for (int q = 0; q < w->nrun + 1 && !hidden; q++) {
         int pos = q < w->nrun ? w->run[q].pos : t->ntree;
         int cnt = q < w->nrun ? w->run[q].cnt : nwild;
