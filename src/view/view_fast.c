@@ -84,9 +84,22 @@ static int smooth_int(double v)
     }
 }
 
-/* An FFTW plan from the process's cache (view_plans.c). */
+/* The convolution length Fp >= n: the next power of two unless it is
+ * more than 1.5 times the next 2-3-5 smooth length (FFTW took 7.4 us for
+ * 10 single-precision DFTs of 1024 points, 12.2 us for 864). */
+static int fold_length(double n)
+{
+    int smooth = smooth_int(n);
+    long p2 = 1;
+    while (p2 < smooth)
+        p2 *= 2;
+    return p2 <= 1.5 * smooth ? (int)p2 : smooth;
+}
+
+/* A plan from the process's cache (view_plans.c), to release. */
 typedef struct fast_plan {
-    fftw_plan plan;
+    spv_plan_kind kind;
+    void *plan;
     int owned;
 } fast_plan;
 
@@ -106,27 +119,27 @@ typedef struct fast_view {
     const spv_geom *g;
     int pupil;              /* index of the pupil group whose field it uses */
     int F, Fp;              /* convolution length F = m Fp, fold length Fp  */
-    double complex *H;      /* m rows of Fp: FFT_Fp(g_r) / Fp, the polyphase
+    float complex *H;       /* m rows of Fp: FFT_Fp(g_r) / Fp, the polyphase
                                components of the eye's kernel               */
-    fftw_plan fwd, inv;     /* m strided forward DFTs of Fp; inverse of Fp  */
+    fftwf_plan fwd, inv;    /* m strided forward DFTs of Fp; inverse of Fp  */
     float *img;
 } fast_view;
 
 /* Views that share one pupil field (same eye, band and pupil grid). */
 typedef struct fast_pupil {
     const spv_geom *g;      /* the first view of the group                 */
-    double complex *S;      /* nb band factors                             */
+    float complex *S;       /* nb band factors                             */
     band_run run[MAX_RUNS]; /* where the band's bins come from and go      */
     int nrun;
-    double complex *carrier;/* P: dp exp(i 2 pi f_c (p_q - X_e))           */
-    double complex *tw;     /* qk x P: exp(i 2 pi r q / Q), shared by the groups
+    float complex *carrier; /* P: dp exp(i 2 pi f_c (p_q - X_e))           */
+    float complex *tw;      /* qk x P: exp(i 2 pi r q / Q), shared by the groups
                                of one (Q, qk, P); owned when tw_owner       */
     int tw_owner;
-    fftw_plan many;         /* qk DFTs of length ql, input stride qk        */
+    fftwf_plan many;        /* qk DFTs of length ql, input stride qk        */
 } fast_pupil;
 
 typedef struct fast_job {
-    int n, npupil, nplan, nwork;
+    int n, npupil, nplan;
     fast_view *v;
     fast_pupil *pu;
     fast_plan *plans;       /* every plan taken, to release               */
@@ -135,30 +148,31 @@ typedef struct fast_job {
     int Qmax, Fmax, Fpmax, Pmax;
 } fast_job;
 
-/* Per-thread buffers.  Inputs of the out-of-place FFTs keep their zeros:
- * a pupil group writes its band slots into gin and clears them after its
+/* Per-thread buffers: the line and its spectrum in double, the per-view
+ * work in float.  Inputs of the out-of-place FFTs keep their zeros: a
+ * pupil group writes its band slots into gin and clears them after its
  * FFT (one buffer that stays in cache, not one per group), and xin is
- * cleared only past the pupil length last written. */
+ * cleared only when its layout changes. */
 typedef struct fast_work {
     double *tin;            /* M (zero past N)                             */
     fftw_complex *T;        /* M/2 + 1                                     */
-    fftw_complex *gin;      /* Qmax: zero but for the band being transformed */
-    fftw_complex *gout;     /* Qmax                                        */
-    fftw_complex *W;        /* npupil x Pmax: the pupil fields of the line */
-    fftw_complex *xin;      /* Fmax (zero past xlen)                       */
-    fftw_complex *xout;     /* Fmax                                        */
-    fftw_complex *Y;        /* Fpmax                                       */
-    int xlen;
+    fftwf_complex *gin;     /* Qmax: zero but for the band being transformed */
+    fftwf_complex *gout;    /* Qmax                                        */
+    fftwf_complex *W;       /* npupil x Pmax: the pupil fields of the line */
+    fftwf_complex *xin;     /* Fmax: m rows of Fp, zero past W's components */
+    fftwf_complex *xout;    /* Fmax                                        */
+    fftwf_complex *Y;       /* Fpmax                                       */
+    int xm, xfp, xp;        /* the layout of xin last written (m, Fp, P)   */
 } fast_work;
 
 /* a b for finite values, without C99's NaN-recovery branch.  The result is
- * built through its two-double layout (C11 6.2.5p13) rather than CMPLX,
+ * built through its two-float layout (C11 6.2.5p13) rather than CMPLXF,
  * which glibc's complex.h does not define for clang. */
-static inline double complex cmul(double complex a, double complex b)
+static inline float complex cmulf(float complex a, float complex b)
 {
-    double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
-    double complex r;
-    double *parts = (double *)&r;
+    float ar = crealf(a), ai = cimagf(a), br = crealf(b), bi = cimagf(b);
+    float complex r;
+    float *parts = (float *)&r;
     parts[0] = ar * br - ai * bi;
     parts[1] = ar * bi + ai * br;
     return r;
@@ -167,14 +181,15 @@ static inline double complex cmul(double complex a, double complex b)
 static int same_pupil(const spv_geom *a, const spv_geom *b)
 {
     return a->xe == b->xe && a->ze == b->ze && a->pupil == b->pupil && a->Q == b->Q &&
-           a->qk == b->qk && a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo && a->nb == b->nb &&
-           a->m_c == b->m_c && a->virtual_only == b->virtual_only;
+           a->qk == b->qk && a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo &&
+           a->nb == b->nb && a->m_c == b->m_c && a->virtual_only == b->virtual_only;
 }
 
-static fftw_plan plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
+static void *plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
 {
     fast_plan *p = &j->plans[j->nplan];
-    if ((p->plan = spv_fftw_plan(kind, n, howmany, &p->owned)))
+    p->kind = kind;
+    if ((p->plan = spv_fft_plan(kind, n, howmany, &p->owned)))
         j->nplan++;
     return p->plan;
 }
@@ -182,10 +197,10 @@ static fftw_plan plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
 /* The polyphase components of the eye's kernel, transformed:
  *     g_r[u] = h_{m u + P - 1 - r},  h_t = h(s0 + t dp) for 0 <= t < L_h
  * (0 elsewhere), u in [C - Fp, C) stored at u mod Fp, and
- * H_r = FFT_Fp(g_r) / Fp, with the forward plan of length Fp, one row at
- * a time (setup only). */
-static int fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
-                            fftw_plan row_fwd)
+ * H_r = FFT_Fp(g_r) / Fp, computed in double (setup only, with the double
+ * forward plan of length Fp on buf -> out) and kept in float. */
+static void fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
+                             fftw_complex *out, fftw_plan row_fwd)
 {
     int m = g->conv_m, C = g->cols, Lh = (C - 1) * m + g->P;
     double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / C;
@@ -199,17 +214,18 @@ static int fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
             double ph = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
             buf[k] = t >= 0 && t < Lh ? (cos(ph) + I * sin(ph)) / v->Fp : 0;
         }
-        fftw_execute_dft(row_fwd, buf, v->H + (size_t)r * v->Fp);
+        fftw_execute_dft(row_fwd, buf, out);
+        for (int k = 0; k < v->Fp; k++)
+            v->H[(size_t)r * v->Fp + k] = (float complex)out[k];
     }
-    return 1;
 }
 
 static void job_free(fast_job *j)
 {
     for (int i = 0; i < j->nplan; i++)
-        spv_fftw_release(j->plans[i].plan, j->plans[i].owned);
+        spv_fft_release(j->plans[i].kind, j->plans[i].plan, j->plans[i].owned);
     for (int i = 0; j->v && i < j->n; i++)
-        fftw_free(j->v[i].H);
+        fftwf_free(j->v[i].H);
     for (int i = 0; j->pu && i < j->npupil; i++) {
         free(j->pu[i].S);
         free(j->pu[i].carrier);
@@ -254,13 +270,14 @@ static int band_runs(const spv_geom *g, band_run *run)
 
 /* exp(i 2 pi r q / Q) for r < qk, q < P: the twiddles of the pruned
  * pupil transform (angles reduced exactly: r q mod Q in integers). */
-static double complex *pupil_twiddles(const spv_geom *g)
+static float complex *pupil_twiddles(const spv_geom *g)
 {
-    double complex *tw = malloc(sizeof *tw * (size_t)g->qk * (size_t)g->P);
+    float complex *tw = malloc(sizeof *tw * (size_t)g->qk * (size_t)g->P);
     for (int r = 0; tw && r < g->qk; r++)
-        for (int q = 0; q < g->P; q++)
-            tw[(size_t)r * g->P + q] =
-                cexp(I * (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q));
+        for (int q = 0; q < g->P; q++) {
+            double a = (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q);
+            tw[(size_t)r * g->P + q] = (float)cos(a) + I * (float)sin(a);
+        }
     return tw;
 }
 
@@ -268,25 +285,51 @@ static int setup_pupil(fast_job *j, fast_pupil *pu, const spv_geom *g)
 {
     pu->g = g;
     size_t nb = (size_t)(g->nb > 0 ? g->nb : 1);
+    double complex *S = malloc(sizeof *S * nb);
     pu->S = malloc(sizeof *pu->S * nb);
     pu->carrier = malloc(sizeof *pu->carrier * (size_t)g->P);
-    if (!pu->S || !pu->carrier || (pu->nrun = band_runs(g, pu->run)) < 0)
-        return 0;
-    spv_band_factors(g, pu->S);
-    for (int q = 0; q < g->P; q++) {
-        double p = g->p0 + q * g->dp;
-        pu->carrier[q] = g->dp * cexp(I * 2.0 * M_PI * g->f_c * (p - g->xe));
+    int ok = S && pu->S && pu->carrier && (pu->nrun = band_runs(g, pu->run)) >= 0;
+    if (ok) {
+        spv_band_factors(g, S);
+        for (int b = 0; b < g->nb; b++)
+            pu->S[b] = (float complex)S[b];
+        for (int q = 0; q < g->P; q++) {
+            double a = 2.0 * M_PI * g->f_c * (g->p0 + q * g->dp - g->xe);
+            pu->carrier[q] = (float)(g->dp * cos(a)) + I * (float)(g->dp * sin(a));
+        }
+        for (fast_pupil *o = j->pu; o < pu && !pu->tw; o++)
+            if (o->g->Q == g->Q && o->g->qk == g->qk && o->g->P == g->P)
+                pu->tw = o->tw;
+        if (!pu->tw)
+            pu->tw_owner = (pu->tw = pupil_twiddles(g)) != NULL;
+        ok = pu->tw != NULL;
     }
-    for (fast_pupil *o = j->pu; o < pu && !pu->tw; o++)
-        if (o->g->Q == g->Q && o->g->qk == g->qk && o->g->P == g->P)
-            pu->tw = o->tw;
-    if (!pu->tw)
-        pu->tw_owner = (pu->tw = pupil_twiddles(g)) != NULL;
-    return pu->tw != NULL;
+    free(S);
+    return ok;
 }
 
-/* Groups, lengths, plans and kernels; on the calling thread (FFTW's
- * planner is not thread-safe). */
+/* The convolution's plans and kernel of each view; buffers for the
+ * kernel's double-precision transform. */
+static int setup_convolutions(fast_job *j)
+{
+    fftw_complex *buf = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    fftw_complex *out = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    int ok = buf && out;
+    for (int i = 0; ok && i < j->n; i++) {
+        fast_view *v = &j->v[i];
+        v->H = fftwf_malloc(sizeof(fftwf_complex) * (size_t)v->F);
+        v->fwd = v->H ? plan_for(j, SPV_PLANF_ROWS_FORWARD, v->Fp, v->g->conv_m) : NULL;
+        v->inv = v->fwd ? plan_for(j, SPV_PLANF_BACKWARD_INPLACE, v->Fp, 1) : NULL;
+        fftw_plan row = v->inv ? plan_for(j, SPV_PLAN_FORWARD, v->Fp, 1) : NULL;
+        if ((ok = row != NULL))
+            fill_conv_kernel(v->g, v, buf, out, row);
+    }
+    fftw_free(buf);
+    fftw_free(out);
+    return ok;
+}
+
+/* Groups, lengths, plans and kernels; on the calling thread. */
 static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, int n,
                            float **imgs)
 {
@@ -310,33 +353,20 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
             v->pupil = j->npupil++;
             ok = setup_pupil(j, &j->pu[v->pupil], g);
         }
-        v->Fp = smooth_int(g->cols - 1 + ceil((double)g->P / g->conv_m));
+        v->Fp = fold_length(g->cols - 1 + ceil((double)g->P / g->conv_m));
         v->F = g->conv_m * v->Fp;
         j->Qmax = g->Q > j->Qmax ? g->Q : j->Qmax;
         j->Fmax = v->F > j->Fmax ? v->F : j->Fmax;
         j->Fpmax = v->Fp > j->Fpmax ? v->Fp : j->Fpmax;
         j->Pmax = g->P > j->Pmax ? g->P : j->Pmax;
     }
-    fftw_complex *buf = NULL;
-    if (ok)
-        ok = (buf = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax)) != NULL;
-    /* the plans come from the process's cache (view_plans.c) */
     for (int i = 0; ok && i < j->npupil; i++) {
         const spv_geom *g = j->pu[i].g;
-        ok = (j->pu[i].many = plan_for(j, SPV_PLAN_STRIDED_BACKWARD, g->ql, g->qk)) != NULL;
+        ok = (j->pu[i].many = plan_for(j, SPV_PLANF_STRIDED_BACKWARD, g->ql, g->qk)) != NULL;
     }
-    for (int i = 0; ok && i < n; i++) {
-        fast_view *v = &j->v[i];
-        v->H = fftw_malloc(sizeof(fftw_complex) * (size_t)v->F);
-        int m = v->g->conv_m;
-        v->fwd = v->H ? plan_for(j, SPV_PLAN_STRIDED_FORWARD, v->Fp, m) : NULL;
-        v->inv = v->fwd ? plan_for(j, SPV_PLAN_BACKWARD_INPLACE, v->Fp, 1) : NULL;
-        fftw_plan row = v->inv ? plan_for(j, SPV_PLAN_FORWARD, v->Fp, 1) : NULL;
-        ok = row && fill_conv_kernel(v->g, v, buf, row);
-    }
+    ok = ok && setup_convolutions(j);
     if (ok)
         ok = (j->r2c = plan_for(j, SPV_PLAN_R2C, j->g0->M, 1)) != NULL;
-    fftw_free(buf);
     if (!ok) {
         job_free(j);
         return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory (fast path, %d views)", n);
@@ -348,62 +378,73 @@ static void work_free(fast_work *w)
 {
     fftw_free(w->tin);
     fftw_free(w->T);
-    fftw_free(w->gin);
-    fftw_free(w->gout);
-    fftw_free(w->W);
-    fftw_free(w->xin);
-    fftw_free(w->xout);
-    fftw_free(w->Y);
+    fftwf_free(w->gin);
+    fftwf_free(w->gout);
+    fftwf_free(w->W);
+    fftwf_free(w->xin);
+    fftwf_free(w->xout);
+    fftwf_free(w->Y);
 }
 
 static int work_alloc(fast_work *w, const fast_job *j)
 {
-    size_t M = (size_t)j->g0->M, ng = (size_t)j->Qmax;
+    size_t M = (size_t)j->g0->M, ng = (size_t)j->Qmax, c = sizeof(fftwf_complex);
     w->tin = fftw_malloc(sizeof(double) * M);
     w->T = fftw_malloc(sizeof(fftw_complex) * (M / 2 + 1));
-    w->gin = fftw_malloc(sizeof(fftw_complex) * ng);
-    w->gout = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Qmax);
-    w->W = fftw_malloc(sizeof(fftw_complex) * (size_t)j->npupil * j->Pmax);
-    w->xin = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->xout = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->Y = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    w->gin = fftwf_malloc(c * ng);
+    w->gout = fftwf_malloc(c * ng);
+    w->W = fftwf_malloc(c * (size_t)j->npupil * (size_t)j->Pmax);
+    w->xin = fftwf_malloc(c * (size_t)j->Fmax);
+    w->xout = fftwf_malloc(c * (size_t)j->Fmax);
+    w->Y = fftwf_malloc(c * (size_t)j->Fpmax);
     if (!(w->tin && w->T && w->gin && w->gout && w->W && w->xin && w->xout && w->Y))
         return 0;
     memset(w->tin, 0, sizeof(double) * M);
-    memset(w->gin, 0, sizeof(fftw_complex) * ng);
-    memset(w->xin, 0, sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->xlen = 0;
+    memset(w->gin, 0, c * ng);
+    memset(w->xin, 0, c * (size_t)j->Fmax);
+    w->xm = w->xfp = w->xp = 0;
     return 1;
 }
 
-/* The band of group pu times its factors S into the slots of gin. */
-static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftw_complex *gin)
+/* The band of group pu times its factors S into its slots of gin (the
+ * double spectrum rounded to float here); zeros instead when clear. */
+static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftwf_complex *gin,
+                            int clear)
 {
     for (int k = 0; k < pu->nrun; k++) {
         const band_run *r = &pu->run[k];
-        const double *s = (const double *)(pu->S + r->b0);
-        double *out = (double *)(gin + r->slot0);
-        const double *t = (const double *)(T + r->t0);
-        long step = 2 * (long)r->dir;
-        double sg = r->dir; /* conjugate the mirrored half */
-        for (int b = 0; b < r->n; b++) {
-            double tr = t[step * b], ti = sg * t[step * b + 1];
-            out[2 * b] = tr * s[2 * b] - ti * s[2 * b + 1];
-            out[2 * b + 1] = tr * s[2 * b + 1] + ti * s[2 * b];
+        const float *restrict s = (const float *)(pu->S + r->b0);
+        float *restrict out = (float *)(gin + r->slot0);
+        const double *restrict t = (const double *)(T + r->t0);
+        if (clear) {
+            memset(out, 0, sizeof(float) * 2 * (size_t)r->n);
+        } else if (r->dir > 0) {
+#pragma omp simd
+            for (int i = 0; i < r->n; i++) {
+                float tr = (float)t[2 * i], ti = (float)t[2 * i + 1];
+                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
+                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
+            }
+        } else { /* the mirrored half, conjugated */
+            for (int i = 0; i < r->n; i++) {
+                float tr = (float)t[-2 * i], ti = -(float)t[-2 * i + 1];
+                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
+                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
+            }
         }
     }
 }
 
 /* W += tw_r Y_r over the pupil samples q (Y_r periodic with period ql). */
-static void add_twiddled(const double *tw, const double *y, int ql, int P, double *W)
+static void add_twiddled(const float *tw, const float *y, int ql, int P, float *W)
 {
     for (int q0 = 0; q0 < P; q0 += ql) {
         int n = P - q0 < ql ? P - q0 : ql;
-        const double *a = tw + 2 * q0;
-        double *o = W + 2 * q0;
+        const float *a = tw + 2 * q0;
+        float *o = W + 2 * q0;
 #pragma omp simd
         for (int q = 0; q < n; q++) {
-            double yr = y[2 * q], yi = y[2 * q + 1], ar = a[2 * q], ai = a[2 * q + 1];
+            float yr = y[2 * q], yi = y[2 * q + 1], ar = a[2 * q], ai = a[2 * q + 1];
             o[2 * q] += yr * ar - yi * ai;
             o[2 * q + 1] += yr * ai + yi * ar;
         }
@@ -418,51 +459,59 @@ static void add_twiddled(const double *tw, const double *y, int ql, int P, doubl
  *     Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql}
  * (decimation in time, Cooley-Tukey's first step, with the second step's
  * qk-point DFTs evaluated only at the P outputs used). */
-static void pupil_field(const fast_pupil *pu, fast_work *w, fftw_complex *gin,
-                        fftw_complex *W)
+static void pupil_field(const fast_pupil *pu, fast_work *w, fftwf_complex *gin,
+                        fftwf_complex *W)
 {
     const spv_geom *g = pu->g;
-    band_into_slots(pu, w->T, gin);
-    fftw_execute_dft(pu->many, gin, w->gout);
-    for (int k = 0; k < pu->nrun; k++)
-        memset(gin + pu->run[k].slot0, 0, sizeof(fftw_complex) * (size_t)pu->run[k].n);
-    double *acc = (double *)W;
-    memset(acc, 0, sizeof(double) * 2 * (size_t)g->P);
+    band_into_slots(pu, w->T, gin, 0);
+    fftwf_execute_dft(pu->many, gin, w->gout);
+    band_into_slots(pu, NULL, gin, 1);
+    float *acc = (float *)W;
+    memset(acc, 0, sizeof(float) * 2 * (size_t)g->P);
     for (int r = 0; r < g->qk; r++)
-        add_twiddled((const double *)(pu->tw + (size_t)r * g->P),
-                     (const double *)(w->gout + (size_t)r * g->ql), g->ql, g->P, acc);
+        add_twiddled((const float *)(pu->tw + (size_t)r * g->P),
+                     (const float *)(w->gout + (size_t)r * g->ql), g->ql, g->P, acc);
     for (int q = 0; q < g->P; q++)
-        W[q] = cmul(W[q], pu->carrier[q]);
+        W[q] = cmulf(W[q], pu->carrier[q]);
 }
 
-/* One view of one line: convolution, fold, inverse, |.|^2 into row j. */
-static void view_row(const fast_view *v, fast_work *w, const fftw_complex *W, int j)
+/* One view of one line: the m transforms of W's polyphase components,
+ * the kernel's products summed over r, inverse, |.|^2 into row j. */
+static void view_row(const fast_view *v, fast_work *w, const fftwf_complex *W, int j)
 {
     const spv_geom *g = v->g;
-    memcpy(w->xin, W, sizeof(fftw_complex) * (size_t)g->P);
-    if (w->xlen > g->P)
-        memset(w->xin + g->P, 0, sizeof(fftw_complex) * (size_t)(w->xlen - g->P));
-    w->xlen = g->P;
-    fftw_execute_dft(v->fwd, w->xin, w->xout);
+    int m = g->conv_m;
+    if (w->xm != m || w->xfp != v->Fp || w->xp != g->P) { /* another layout */
+        memset(w->xin, 0, sizeof(fftwf_complex) * (size_t)(w->xm * w->xfp));
+        w->xm = m;
+        w->xfp = v->Fp;
+        w->xp = g->P;
+    }
+    for (int r = 0; r < m; r++) { /* row r: W_r[q1] = W[m q1 + r] */
+        fftwf_complex *row = w->xin + (size_t)r * v->Fp;
+        for (int q1 = 0; m * q1 + r < g->P; q1++)
+            row[q1] = W[m * q1 + r];
+    }
+    fftwf_execute_dft(v->fwd, w->xin, w->xout);
     /* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase
      * component of W (stride m): contiguous inner loops */
-    const double *x = (const double *)w->xout, *h = (const double *)v->H;
-    double *y = (double *)w->Y;
-    memset(y, 0, sizeof(double) * 2 * (size_t)v->Fp);
+    const float *x = (const float *)w->xout, *h = (const float *)v->H;
+    float *y = (float *)w->Y;
+    memset(y, 0, sizeof(float) * 2 * (size_t)v->Fp);
     for (int l = 0; l < g->conv_m; l++) {
-        const double *xl = x + 2 * (size_t)l * v->Fp, *hl = h + 2 * (size_t)l * v->Fp;
+        const float *xl = x + 2 * (size_t)l * v->Fp, *hl = h + 2 * (size_t)l * v->Fp;
 #pragma omp simd
         for (int k = 0; k < v->Fp; k++) {
-            double xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
+            float xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
             y[2 * k] += xr * hr - xi * hi;
             y[2 * k + 1] += xr * hi + xi * hr;
         }
     }
-    fftw_execute_dft(v->inv, w->Y, w->Y);
+    fftwf_execute_dft(v->inv, w->Y, w->Y);
     float *row = v->img + (size_t)j * g->cols;
     for (int c = 0; c < g->cols; c++) {
-        double re = creal(w->Y[c]), im = cimag(w->Y[c]);
-        row[c] = (float)(re * re + im * im);
+        float re = crealf(w->Y[c]), im = cimagf(w->Y[c]);
+        row[c] = re * re + im * im;
     }
 }
 
@@ -477,7 +526,6 @@ static void line_views(const fast_job *j, fast_work *w, const float *line, int r
     for (int i = 0; i < j->n; i++)
         view_row(&j->v[i], w, w->W + (size_t)j->v[i].pupil * j->Pmax, row);
 }
-
 sp_status spv_render_fast(sp_context *ctx, const float *frame, const spv_geom *geoms, int n,
                           float **imgs)
 {

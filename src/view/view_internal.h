@@ -55,18 +55,20 @@ sp_status spv_plan_create(sp_context *ctx, const spv_geom *g, int nwork, int wit
 void spv_plan_destroy(spv_plan *p);
 const spv_geom *spv_plan_geom(const spv_plan *p);
 
-/* FFTW plans kept for the process (view_plans.c); *owned: the caller
- * must spv_fftw_release it (only when the cache is full). */
+/* FFTW plans kept for the process (view_plans.c): an fftw_plan for the
+ * double kinds, an fftwf_plan for the float (SPV_PLANF_) ones; *owned:
+ * the caller must spv_fft_release it (only when the cache is full). */
 typedef enum spv_plan_kind {
-    SPV_PLAN_R2C,              /* real n -> n/2 + 1, out of place           */
-    SPV_PLAN_STRIDED_BACKWARD, /* howmany DFTs of length n, input stride
-                                  howmany (decimated), output rows of n     */
-    SPV_PLAN_STRIDED_FORWARD,  /* the same, forward                         */
-    SPV_PLAN_FORWARD,          /* length n, out of place                    */
-    SPV_PLAN_BACKWARD_INPLACE  /* length n                                  */
+    SPV_PLAN_R2C,               /* double: real n -> n/2 + 1, out of place  */
+    SPV_PLAN_FORWARD,           /* double: length n, out of place           */
+    SPV_PLANF_STRIDED_BACKWARD, /* float: howmany DFTs of length n, input
+                                   stride howmany (decimated), rows of n out */
+    SPV_PLANF_ROWS_FORWARD,     /* float: howmany forward DFTs of length n,
+                                   rows of n in and out, out of place       */
+    SPV_PLANF_BACKWARD_INPLACE  /* float: length n                          */
 } spv_plan_kind;
-fftw_plan spv_fftw_plan(spv_plan_kind kind, int n, int howmany, int *owned);
-void spv_fftw_release(fftw_plan p, int owned);
+void *spv_fft_plan(spv_plan_kind kind, int n, int howmany, int *owned);
+void spv_fft_release(spv_plan_kind kind, void *plan, int owned);
 
 /* Spectral helpers shared with the fast path. */
 /* Bin m of the zero-padded line spectrum T (r2c, length M), periodic in m. */

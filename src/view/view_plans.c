@@ -11,8 +11,9 @@
  * however long its user keeps it); beyond that a plan is made for the
  * caller alone, who destroys it (spv_fftw_release).
  *
- * Plans are made on scratch arrays from fftw_malloc and executed with
- * FFTW's new-array interface on fftw_malloc'd buffers (same alignment).
+ * Plans are made on scratch arrays from fftw_malloc (fftwf_malloc for the
+ * single-precision ones) and executed with FFTW's new-array interface on
+ * buffers from the same allocator, whole (same alignment).
  * FFTW's planner is not thread-safe: planning happens under one mutex
  * (the views' own calls; other FFTW users in the process must not plan at
  * the same time, as before).  A named OpenMP critical section would export
@@ -28,48 +29,63 @@
 typedef struct cached_plan {
     spv_plan_kind kind;
     int n, howmany;
-    fftw_plan plan;
+    void *plan; /* fftw_plan or fftwf_plan, by kind */
 } cached_plan;
 
 static cached_plan cache[SPV_PLAN_CACHE];
 static int ncached;
 static pthread_mutex_t planner = PTHREAD_MUTEX_INITIALIZER;
 
-static fftw_plan make_plan(spv_plan_kind kind, int n, int howmany)
+static int is_float(spv_plan_kind kind) { return kind >= SPV_PLANF_STRIDED_BACKWARD; }
+
+static fftw_plan make_double(spv_plan_kind kind, int n, fftw_complex *a, fftw_complex *b)
 {
-    size_t len = (size_t)n * (size_t)(howmany > 1 ? howmany : 1);
-    fftw_complex *a = fftw_malloc(sizeof(fftw_complex) * (len + 1));
-    fftw_complex *b = fftw_malloc(sizeof(fftw_complex) * (len + 1));
-    fftw_plan p = NULL;
-    if (a && b) {
-        switch (kind) {
-        case SPV_PLAN_R2C: /* real n -> n/2 + 1 complex, out of place */
-            p = fftw_plan_dft_r2c_1d(n, (double *)a, b, FFTW_ESTIMATE);
-            break;
-        case SPV_PLAN_STRIDED_BACKWARD:
-        case SPV_PLAN_STRIDED_FORWARD: /* howmany DFTs of length n on the
-                                          decimated input, rows of n out */
-            p = fftw_plan_many_dft(1, &n, howmany, a, NULL, howmany, 1, b, NULL, 1, n,
-                                   kind == SPV_PLAN_STRIDED_FORWARD ? FFTW_FORWARD
-                                                                    : FFTW_BACKWARD,
-                                   FFTW_ESTIMATE);
-            break;
-        case SPV_PLAN_FORWARD: /* out of place */
-            p = fftw_plan_dft_1d(n, a, b, FFTW_FORWARD, FFTW_ESTIMATE);
-            break;
-        case SPV_PLAN_BACKWARD_INPLACE:
-            p = fftw_plan_dft_1d(n, a, a, FFTW_BACKWARD, FFTW_ESTIMATE);
-            break;
-        }
+    if (kind == SPV_PLAN_R2C) /* real n -> n/2 + 1 complex, out of place */
+        return fftw_plan_dft_r2c_1d(n, (double *)a, b, FFTW_ESTIMATE);
+    return fftw_plan_dft_1d(n, a, b, FFTW_FORWARD, FFTW_ESTIMATE); /* SPV_PLAN_FORWARD */
+}
+
+static fftwf_plan make_float(spv_plan_kind kind, int n, int howmany, fftwf_complex *a,
+                             fftwf_complex *b)
+{
+    if (kind == SPV_PLANF_BACKWARD_INPLACE)
+        return fftwf_plan_dft_1d(n, a, a, FFTW_BACKWARD, FFTW_ESTIMATE);
+    if (kind == SPV_PLANF_ROWS_FORWARD) /* rows of n in and out */
+        return fftwf_plan_many_dft(1, &n, howmany, a, NULL, 1, n, b, NULL, 1, n,
+                                   FFTW_FORWARD, FFTW_ESTIMATE);
+    /* howmany DFTs of length n on the decimated input (stride howmany),
+     * rows of n out: the pruned pupil transform reads the band where it
+     * lies (transposing it first cost more than the 1.5 times faster
+     * contiguous DFTs saved) */
+    return fftwf_plan_many_dft(1, &n, howmany, a, NULL, howmany, 1, b, NULL, 1, n,
+                               FFTW_BACKWARD, FFTW_ESTIMATE);
+}
+
+static void *make_plan(spv_plan_kind kind, int n, int howmany)
+{
+    size_t len = (size_t)n * (size_t)(howmany > 1 ? howmany : 1) + 1;
+    void *p = NULL;
+    if (is_float(kind)) {
+        fftwf_complex *a = fftwf_malloc(sizeof(fftwf_complex) * len);
+        fftwf_complex *b = fftwf_malloc(sizeof(fftwf_complex) * len);
+        if (a && b)
+            p = make_float(kind, n, howmany, a, b);
+        fftwf_free(a);
+        fftwf_free(b);
+    } else {
+        fftw_complex *a = fftw_malloc(sizeof(fftw_complex) * len);
+        fftw_complex *b = fftw_malloc(sizeof(fftw_complex) * len);
+        if (a && b)
+            p = make_double(kind, n, a, b);
+        fftw_free(a);
+        fftw_free(b);
     }
-    fftw_free(a);
-    fftw_free(b);
     return p;
 }
 
-fftw_plan spv_fftw_plan(spv_plan_kind kind, int n, int howmany, int *owned)
+void *spv_fft_plan(spv_plan_kind kind, int n, int howmany, int *owned)
 {
-    fftw_plan p = NULL;
+    void *p = NULL;
     *owned = 0;
     pthread_mutex_lock(&planner);
     for (int i = 0; i < ncached && !p; i++)
@@ -85,11 +101,14 @@ fftw_plan spv_fftw_plan(spv_plan_kind kind, int n, int howmany, int *owned)
     return p;
 }
 
-void spv_fftw_release(fftw_plan p, int owned)
+void spv_fft_release(spv_plan_kind kind, void *plan, int owned)
 {
-    if (!p || !owned)
+    if (!plan || !owned)
         return;
     pthread_mutex_lock(&planner);
-    fftw_destroy_plan(p);
+    if (is_float(kind))
+        fftwf_destroy_plan(plan);
+    else
+        fftw_destroy_plan(plan);
     pthread_mutex_unlock(&planner);
 }

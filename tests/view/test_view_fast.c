@@ -1,5 +1,6 @@
 /* test_view_fast.c -- the fast path of the views (view_fast.c: shared line
- * spectra, the eye's sum as an FFT convolution) against the direct sums of
+ * spectra, the pruned pupil transform and the eye's sum as an FFT
+ * convolution, single precision per eye) against the direct sums of
  * the reference backend (view.c), for single views, eye sweeps and focus
  * sweeps, filtered and not, bipolar and full fringes; the fall-back for an
  * explicit span; the snapped automatic span still covers the hologram. */
@@ -7,6 +8,11 @@
 #include "scanplane/view.h"
 
 static sp_context fast, ref;
+
+/* The fast path's per-eye work is single precision (view_fast.c): its
+ * images differ from the direct double-precision sums by at most 5e-7 of
+ * the image maximum in these cases (5e-7 in test_view_pruned.c). */
+#define FAST_TOL 2e-6
 
 /* Largest |a - b| over the largest |b|, and equal sizes and spans. */
 static double rel_diff(const sp_view_image *a, const sp_view_image *b)
@@ -75,7 +81,7 @@ TEST(single_views_equal_the_direct_sums)
                 CHECK(sp_view_render(&fast, &d, f, &o, &a) == SP_OK);
                 CHECK(sp_view_render(&ref, &d, f, &o, &b) == SP_OK);
                 double e = rel_diff(&a, &b);
-                CHECK_MSG(e < 1e-9, "%s full %d eye %g focus %g: %g", presets[pr], full,
+                CHECK_MSG(e < FAST_TOL, "%s full %d eye %g focus %g: %g", presets[pr], full,
                           eyes[k], focus[k], e);
                 worst = fmax(worst, e);
                 fast_used++;
@@ -106,7 +112,7 @@ TEST(sweeps_equal_the_per_eye_views)
     double worst = 0;
     for (int i = 0; i < 7; i++) {
         double e = rel_diff(&a[i], &b[i]);
-        CHECK_MSG(e < 1e-9, "eye %d at %g: %g", i, a[i].eye_x_mm, e);
+        CHECK_MSG(e < FAST_TOL, "eye %d at %g: %g", i, a[i].eye_x_mm, e);
         CHECK(a[i].cols == a[0].cols);
         worst = fmax(worst, e);
         /* each sweep frame equals the same eye rendered alone */
@@ -115,7 +121,7 @@ TEST(sweeps_equal_the_per_eye_views)
         one.columns = a[0].cols;
         sp_view_image c;
         CHECK(sp_view_render(&ref, &d, f, &one, &c) == SP_OK);
-        CHECK(rel_diff(&a[i], &c) < 1e-9);
+        CHECK(rel_diff(&a[i], &c) < FAST_TOL);
         sp_view_image_free(&c);
     }
     printf("eye sweep: worst relative difference %.3g\n", worst);
@@ -126,7 +132,7 @@ TEST(sweeps_equal_the_per_eye_views)
     CHECK(sp_view_sweep(&fast, &d, f, &o, SP_SWEEP_FOCUS, -80.0, 20.0, 5, a) == SP_OK);
     CHECK(sp_view_sweep(&ref, &d, f, &o, SP_SWEEP_FOCUS, -80.0, 20.0, 5, b) == SP_OK);
     for (int i = 0; i < 5; i++) {
-        CHECK_MSG(rel_diff(&a[i], &b[i]) < 1e-9, "focus %g: %g", a[i].focus_mm,
+        CHECK_MSG(rel_diff(&a[i], &b[i]) < FAST_TOL, "focus %g: %g", a[i].focus_mm,
                   rel_diff(&a[i], &b[i]));
         sp_view_image_free(&a[i]);
         sp_view_image_free(&b[i]);
@@ -166,7 +172,7 @@ TEST(explicit_spans)
     CHECK(sp_view_render(&fast, &d, f, &o, &a) == SP_OK);
     CHECK(sp_view_render(&ref, &d, f, &o, &b) == SP_OK);
     CHECK(a.pupil_step_mm == dp && a.x_min_mm == -2.0);
-    CHECK(rel_diff(&a, &b) < 1e-9);
+    CHECK(rel_diff(&a, &b) < FAST_TOL);
     sp_view_image_free(&a);
     sp_view_image_free(&b);
     o.x_max_mm = 3.1234; /* not a whole number of steps: the direct path */

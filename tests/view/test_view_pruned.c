@@ -6,7 +6,10 @@
  * geometry chose, and splits with ql < P (the pupil samples wrap around
  * the length-ql outputs).  The bands cover the spectrum's bin 0 (the
  * seed's two-sideband band), the bin M / 2 (an eye at the zone's edge)
- * and the wrap of the pupil FFT's slots. */
+ * and the wrap of the pupil FFT's slots.  The fast path works in single
+ * precision per eye: the tolerance, 2e-6 of the image maximum, is 4 times
+ * the largest difference measured (5e-7); an error of the split (a wrong
+ * twiddle, a row read at the wrong offset) gives 0.1-1. */
 #include "view_test_util.h"
 #include "scanplane/view.h"
 #include "view/view_internal.h"
@@ -90,7 +93,7 @@ TEST(every_split_equals_the_direct_path)
             float *imgs[1] = {fast};
             CHECK(spv_render_fast(&ctx, f, &h, 1, imgs) == SP_OK);
             double e = max_rel_diff(fast, ref, n);
-            CHECK_MSG(e < 1e-9, "%s eye %g: split %d x %d (P %d): %g", presets[c], o.eye_x_mm,
+            CHECK_MSG(e < 2e-6, "%s eye %g: split %d x %d (P %d): %g", presets[c], o.eye_x_mm,
                       h.qk, h.ql, h.P, e);
             worst = fmax(worst, e);
             tried += ql < g.P;
