@@ -2,11 +2,11 @@
  * view_fast.c -- the fast path of the eye views: several views of one frame
  * (a sweep of eyes or of focus depths, or a single view) computed together.
  *
- * What it computes: exactly the direct sums of view.c (same geometry, same
+ * What it computes: the direct sums of view.c (same geometry, same
  * samples), I_j(x_c) = | sum_q K(c, q) G_j(q) |^2 with
  *     K(c, q) = dp exp(i (2 pi f_c (p_q - X_e) - k (r_cq - r_c0))),
  *     r_cq = sqrt((p_q - x_c)^2 + (Z_e - z_f)^2),
- * G_j the baseband pupil field of line j.  Three things change:
+ * G_j the baseband pupil field of line j.  Four things change:
  *
  * 1. Sharing.  The zero-padded spectrum of a line (the r2c FFT of M >= 2 N
  *    samples, the largest single cost of a view) depends only on the line
@@ -36,26 +36,39 @@
  *        a_c = sum_{r < m} sum_{q1} W_{m q1 + r} g_r[c - q1],
  *        g_r[u] = h_{m u + P - 1 - r},  h_t = h(x_0 - p_{P-1} + t dp),
  *    t in [0, L_h), L_h = (C - 1) m + P, each a circular convolution of
- *    length Fp >= C - 1 + ceil(P / m) (2-3-5 smooth): the m transforms of
- *    the components of W (one strided FFTW plan on W padded to F = m Fp),
- *    times the kernel's, H_r = FFT(g_r) / Fp (per view), summed over r,
- *    and one inverse FFT of length Fp gives the C columns.  A circular
- *    convolution of that length equals the linear one on the outputs used
- *    (their lags u lie in [C - Fp, C) without overlap), so nothing is
- *    approximated: the results equal the direct sum to rounding (measured:
- *    largest difference 6e-11 of the image maximum, most of it the float
- *    rounding of the images; tests/view/test_view_fast.c, and every split
- *    of the pupil transform in tests/view/test_view_pruned.c).
+ *    length Fp >= C - 1 + ceil(P / m) (fold_length): the m transforms of
+ *    the components of W (W's samples m q1 + r as row r of an m x Fp
+ *    array, one FFTW plan for the m rows), times the kernel's, H_r =
+ *    FFT(g_r) / Fp (per view), summed over r, and one inverse FFT of
+ *    length Fp gives the C columns.  A circular convolution of that length
+ *    equals the linear one on the outputs used (their lags u lie in
+ *    [C - Fp, C) without overlap): nothing is approximated.
+ *
+ * 4. Single precision per eye.  The line's spectrum (the shared r2c) and
+ *    every table (band factors, twiddles, carrier, the kernel and its FFT)
+ *    are computed in double; the per-eye, per-line work (band products,
+ *    pupil transform, twiddled sums, convolution, inverse) runs in float
+ *    (fftw3f): half the memory traffic and twice the SIMD width.  Its
+ *    rounding, about 1e-7 relative per operation growing as log2 of the
+ *    FFT lengths, is measured against the direct double-precision sums:
+ *    largest difference 5e-7 of the image maximum over the tests'
+ *    views and sweeps (tests/view/test_view_fast.c, every split of the
+ *    pupil transform in tests/view/test_view_pruned.c; tolerance 2e-6),
+ *    6e-7 in `bench`; relative rms 2-3.5e-7 on the demo's 7-eye sweep,
+ *    whose PNGs differ in 18 of 3.2 million pixels, by one grey level.
+ *    That is 1000 times below the pupil sampling's own error (3e-4 rms,
+ *    docs/view.md); the .npy images are float32 already.
  *
  * Plans are taken from the process's cache (view_plans.c): planning even
  * with FFTW_ESTIMATE cost as much as a view's per-eye work.
  *
  * Cost per line, Mark I at 600 mm (M = 92160, Q = 20480 = 10 x 2048,
- * P = 667, 793 columns, m = 10, Fp = 864): one r2c of M shared, then per
- * view the band's nb ~ 11000 products, 10 FFTs of 2048 and 6670 twiddled
- * products, 10 FFTs of 864, 8640 products and one FFT of 864, instead of
- * the direct path's cols x P kernel (529k sincos per view) and 529k
- * complex multiply-adds per line.  Figures: `scanplane bench`, docs/view.md.
+ * P = 667, 793 columns, m = 10, Fp = 1024): one r2c of M shared (double),
+ * then per view the band's nb ~ 11000 products, 10 FFTs of 2048 and 6670
+ * twiddled products, 10 FFTs of 1024, 10240 products and one FFT of
+ * 1024, instead of the direct path's cols x P kernel (529k sincos per
+ * view) and 529k complex multiply-adds per line.  Figures: `scanplane
+ * bench`, docs/view.md.
  *
  * References: the angular spectrum and the imaging model in view.c;
  * Cooley-Tukey and its pruning, polyphase decomposition, e.g. Oppenheim &
