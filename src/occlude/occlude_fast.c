@@ -145,12 +145,17 @@ typedef struct occ_cand {
  * chain (or one mask). */
 typedef struct occ_run {
     int pos, cnt;
+    int v0; /* fast runs (prepare_runs): vertices w->vx/vz[v0 .. v0+cnt]; else -1 */
 } occ_run;
 
 /* Per thread: reusable scratch. */
 typedef struct thread_ws {
-    occ_run *run; /* the group's candidates as runs (make_runs) */
-    int nrun, cap_run;
+    occ_run *run, *run2; /* the group's candidates as runs (make_runs), and
+                            scratch for cutting them (prepare_runs)     */
+    int nrun, cap_run, cap_run2;
+    double *vx, *vz, *pj; /* vertices of the fast runs in chain order, and
+                             their projections from the point at hand    */
+    int nv, cap_v;
     int *stack, *cand, *own;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
@@ -360,6 +365,22 @@ static int cmp_int(const void *pa, const void *pb)
     return (a > b) - (a < b);
 }
 
+/* Sorts c[0..n-1] ascending: insertion sort for the short lists of a group
+ * (own masks, candidates), qsort beyond. */
+static void sort_ints(int *c, int n)
+{
+    if (n > 128) {
+        qsort(c, (size_t)n, sizeof *c, cmp_int);
+        return;
+    }
+    for (int i = 1; i < n; i++) {
+        int x = c[i], k = i;
+        for (; k > 0 && c[k - 1] > x; k--)
+            c[k] = c[k - 1];
+        c[k] = x;
+    }
+}
+
 /* out = a intersected with b (both sorted and disjoint). */
 static sp_status intersect(const sp_extent_list *a, const sp_extent_list *b,
                            sp_extent_list *out)
@@ -450,8 +471,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
             w->own[w->nown++] = pos;
         }
     }
-    if (w->nown > 1)
-        qsort(w->own, (size_t)w->nown, sizeof *w->own, cmp_int);
+    sort_ints(w->own, w->nown);
     gc->own = w->own;
     gc->nown = w->nown;
     sp_extents_clear(&w->ug);
@@ -603,16 +623,7 @@ static int grow_cands(thread_ws *w, int n)
 static sp_status make_runs(const occ_tree *t, thread_ws *w)
 {
     int n = w->ncand, *c = w->cand;
-    if (n > 48) {
-        qsort(c, (size_t)n, sizeof *c, cmp_int);
-    } else {
-        for (int i = 1; i < n; i++) {
-            int x = c[i], k = i;
-            for (; k > 0 && c[k - 1] > x; k--)
-                c[k] = c[k - 1];
-            c[k] = x;
-        }
-    }
+    sort_ints(c, n);
     if (n > w->cap_run) {
         int cap = w->cap_run ? w->cap_run : 64;
         while (cap < n)
@@ -626,9 +637,124 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1};
         i = k;
     }
+    return SP_OK;
+}
+
+/* 1 when one of the group's own masks is at a position in [lo, hi). */
+static int holds_own_range(const grp_ctx *g, int lo, int hi)
+{
+    int a = 0, b = g->nown;
+    while (a < b) {
+        int mid = (a + b) / 2;
+        if (g->own[mid] < lo)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    return a < g->nown && g->own[a] < hi;
+}
+
+/* 1 when mask m is case 2 of occ_shadow_len for every point of the group's
+ * rectangle: wholly in front of it, at z <= 0, long enough, and its line
+ * passes nowhere near it.  The collinear test's cross product is affine in
+ * P, so over the rectangle it lies between its corner values; the margin
+ * covers the rounding of those evaluations and of the per-point one. */
+static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
+{
+    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
+    if (!(az > g->rz1 && bz > g->rz1 && az <= 0 && bz <= 0 && len > g->eps))
+        return 0;
+    double cmin = HUGE_VAL, scale = 0;
+    int pos = 0, neg = 0;
+    for (int k = 0; k < 4; k++) {
+        double px = g->rv[k][0], pz = g->rv[k][1];
+        double c = (bx - ax) * (pz - az) - (bz - az) * (px - ax);
+        pos += c > 0, neg += c < 0;
+        cmin = dmin(cmin, fabs(c));
+        scale = dmax(scale, fabs(bx - ax) * fabs(pz - az) + fabs(bz - az) * fabs(px - ax));
+    }
+    return (pos == 4 || neg == 4) && cmin > 2 * g->eps * len + 1e-12 * scale;
+}
+
+/* Lists the vertices of run r (consecutive chain masks) in chain order at
+ * w->vx/vz[w->nv ..]: the first mask's free end first. */
+static void run_vertices(const occ_tree *t, occ_run *r, thread_ws *w)
+{
+    const sp_mask *m = &t->mask[r->pos];
+    double px = m->x0, pz = m->z0, qx = m->x1, qz = m->z1;
+    if (r->cnt > 1) {
+        const sp_mask *n = &t->mask[r->pos + 1];
+        if ((px == n->x0 && pz == n->z0) || (px == n->x1 && pz == n->z1))
+            px = m->x1, pz = m->z1, qx = m->x0, qz = m->z0; /* end 0 is shared */
+    }
+    int v = w->nv;
+    r->v0 = v;
+    w->vx[v] = px, w->vz[v] = pz, w->vx[v + 1] = qx, w->vz[v + 1] = qz;
+    for (int i = r->pos + 1; i < r->pos + r->cnt; i++, v++) {
+        const sp_mask *n = &t->mask[i];
+        int from0 = n->x0 == w->vx[v + 1] && n->z0 == w->vz[v + 1];
+        w->vx[v + 2] = from0 ? n->x1 : n->x0;
+        w->vz[v + 2] = from0 ? n->z1 : n->z0;
+    }
+    w->nv += r->cnt + 1;
+}
+
+/* 1 when mask i is case 2 for the whole group and none of its own (own:
+ * whether its run holds one of them at all). */
+static int mask_fast(const occ_tree *t, const grp_ctx *g, int i, int own)
+{
+    return case2_for_group(&t->mask[i], t->len[i], g) && !(own && holds_own_range(g, i, i + 1));
+}
+
+/* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
+ * point of the group and none of its own (per point: only the projections
+ * of their vertices, listed by run_vertices), and the rest. */
+static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
+{
+    int need = 0;
+    for (int q = 0; q < w->nrun; q++)
+        need += w->run[q].cnt;
+    if (2 * need > w->cap_v) {
+        int cap = w->cap_v ? w->cap_v : 256;
+        while (cap < 2 * need)
+            cap *= 2;
+        if (!(OCC_GROW(w->vx, cap) && OCC_GROW(w->vz, cap) && OCC_GROW(w->pj, cap)))
+            return SP_ERR_NOMEM;
+        w->cap_v = cap;
+    }
+    if (need > w->cap_run2) {
+        int cap = w->cap_run2 ? w->cap_run2 : 64;
+        while (cap < need)
+            cap *= 2;
+        if (!OCC_GROW(w->run2, cap))
+            return SP_ERR_NOMEM;
+        w->cap_run2 = cap;
+    }
+    int n = 0;
+    w->nv = 0;
+    for (int q = 0; q < w->nrun; q++) {
+        const occ_run *r = &w->run[q];
+        int own = holds_own_range(g, r->pos, r->pos + r->cnt), next = -1;
+        for (int i = r->pos; i < r->pos + r->cnt;) {
+            int fast = next >= 0 ? next : mask_fast(t, g, i, own);
+            int k = i + 1;
+            next = -1;
+            while (k < r->pos + r->cnt && (next = mask_fast(t, g, k, own)) == fast)
+                k++;
+            occ_run piece = {i, k - i, -1};
+            if (fast)
+                run_vertices(t, &piece, w);
+            w->run2[n++] = piece;
+            i = k;
+        }
+    }
+    occ_run *tmp = w->run;
+    int cap = w->cap_run;
+    w->run = w->run2, w->cap_run = w->cap_run2, w->nrun = n;
+    w->run2 = tmp, w->cap_run2 = cap;
     return SP_OK;
 }
 
@@ -636,29 +762,37 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
  * w->cand gets the candidate masks (positions in tree.mask). */
 static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
 {
-    w->ncand = w->nrun = 0;
+    w->ncand = w->nrun = w->nv = 0;
     if (t->root < 0)
         return SP_OK;
     int sp = 0;
     if (grow_ints(&w->stack, &w->cap_stack, 128))
         return SP_ERR_NOMEM;
-    w->stack[sp++] = t->root;
+    w->stack[sp++] = 2 * t->root; /* 2 id + 1: an ancestor's aggregate is in C */
     while (sp > 0) {
-        const occ_node *n = &t->node[w->stack[--sp]];
+        int top = w->stack[--sp], agg = top & 1;
+        const occ_node *n = &t->node[top >> 1];
         w->c.nodes++;
         if (!(n->z1 > g->gz0) || n->z0 > 0)
             continue; /* behind every point, or beyond the hologram plane */
         double s0, s1, c0, c1;
-        if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+        int leaf = n->child[0] < 0;
+        if (leaf && n->z0 > g->rz1 && n->z1 <= 0) { /* the tight bound alone */
+            if (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1))
+                continue;
+        } else if (!shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)) {
             continue;
-        if (n->child[0] < 0 &&
-            (!leaf_shadow_bound(t, n, g, &s0, &s1) || occ_contains(&w->ug, s0, s1)))
-            continue;
-        if (n->chain && n->z0 > g->gz1 && !holds_own(n, g) && aggregate(n, g, &c0, &c1)) {
+        }
+        /* below a node whose aggregate is in C, aggregates rarely add to it:
+         * skipped (C only ever gets intervals certain for the group, so
+         * this changes the work, never the result) */
+        if (!agg && n->chain && n->z0 > g->gz1 && !holds_own(n, g) &&
+            aggregate(n, g, &c0, &c1)) {
             if (sp_extents_insert(&w->ug, c0, c1, g->tol))
                 return SP_ERR_NOMEM;
             if (occ_contains(&w->ug, s0, s1))
                 continue;
+            agg = 1;
         }
         if (n->child[0] < 0) {
             if (grow_cands(w, w->ncand + 1))
@@ -670,8 +804,8 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             return SP_ERR_NOMEM;
         const occ_node *a = &t->node[n->child[0]], *b = &t->node[n->child[1]];
         int near = a->z1 >= b->z1 ? 0 : 1; /* nearer the hologram first */
-        w->stack[sp++] = n->child[1 - near];
-        w->stack[sp++] = n->child[near];
+        w->stack[sp++] = 2 * n->child[1 - near] + agg;
+        w->stack[sp++] = 2 * n->child[near] + agg;
     }
     /* Candidates whose bound the later aggregates cover add nothing (the
      * rest stay in walk order: nearer the hologram first). */
@@ -684,7 +818,8 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     for (int q = 0; q < k; q++)
         w->cand[q] = w->cb[q].pos;
     w->ncand = k;
-    return make_runs(t, w);
+    sp_status st = make_runs(t, w);
+    return st ? st : prepare_runs(t, g, w);
 }
 
 /* ------------------------------------------------------------------ */
@@ -706,21 +841,6 @@ static sp_status store_regions(thread_ws *w, const sp_extent_list *vis, occ_res 
     memcpy(w->rb + w->rn, vis->v, (size_t)vis->count * sizeof *vis->v);
     *r = (occ_res){vis->count, buf, w->rn};
     w->rn += (size_t)vis->count;
-    return SP_OK;
-}
-
-static sp_status copy_list(const sp_extent_list *a, sp_extent_list *b)
-{
-    if (a->count > b->cap) {
-        sp_extent *v = realloc(b->v, (size_t)a->count * sizeof *v);
-        if (!v)
-            return SP_ERR_NOMEM;
-        b->v = v;
-        b->cap = a->count;
-    }
-    if (a->count)
-        memcpy(b->v, a->v, (size_t)a->count * sizeof *a->v);
-    b->count = a->count;
     return SP_OK;
 }
 
@@ -863,6 +983,32 @@ static int run_shadow(const occ_tree *t, const sp_emitter *e, double px, double 
     return 1;
 }
 
+/* The gaps occ_insert_input_gaps inserts for an emitter with one input
+ * region (the same values, by the same comparisons), in gap[]; their
+ * number, or -1 when e has none or several regions. */
+static int input_gaps_one(const sp_emitter *e, double h0, double h1, sp_extent gap[2])
+{
+    if (e->nregions != 1)
+        return e->nregions < 0 ? 0 : -1;
+    double s = e->regions[0].start, t = e->regions[0].end, x = h0;
+    if (s > t) {
+        double u = s;
+        s = t;
+        t = u;
+    }
+    int n = 0;
+    if (!(x < h1))
+        return 0;
+    double a = s > h1 ? h1 : s;
+    if (a > x)
+        gap[n++] = (sp_extent){x, a};
+    if (t > x)
+        x = t;
+    if (x < h1)
+        gap[n++] = (sp_extent){x, h1};
+    return n;
+}
+
 /* Stages 5-7 for one point from the group's certain list and candidate
  * runs (w->run: maximal runs of consecutive chain masks among the
  * candidates; a lone mask is a run of one). */
@@ -871,26 +1017,55 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
                             occ_res *r, int buf)
 {
     double tol = o->merge_tol_mm, eps = o->geom_eps_mm, s0, s1;
-    if (copy_list(&w->ug, &w->occ) ||
-        occ_insert_input_gaps(e, h0, h1, tol, &w->occ, &w->tmp))
-        return SP_ERR_NOMEM;
     *r = (occ_res){-1, buf, 0};
-    if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
-        w->c.dropped++;
-        return SP_OK;
-    }
+    /* the union starts from C and the point's input gaps (the closure does
+     * not depend on the order of insertion) */
     occ_union u = {0, 0};
-    for (int k = 0; k < w->occ.count && u.n >= 0; k++)
-        u.n = push_shadow(w, u.n, w->occ.v[k].start, w->occ.v[k].end);
+    for (int k = 0; k < w->ug.count && u.n >= 0; k++)
+        u.n = push_shadow(w, u.n, w->ug.v[k].start, w->ug.v[k].end);
     if (u.n < 0)
         return SP_ERR_NOMEM;
     u.merged = u.n;
+    int hidden = 0;
+    sp_extent gap[2];
+    int ngap = input_gaps_one(e, h0, h1, gap);
+    if (ngap < 0) { /* several input regions: the general rule */
+        sp_extents_clear(&w->gaps);
+        if (occ_insert_input_gaps(e, h0, h1, tol, &w->gaps, &w->tmp))
+            return SP_ERR_NOMEM;
+        for (int k = 0; k < w->gaps.count && !hidden; k++)
+            hidden = union_add(w, &u, w->gaps.v[k].start, w->gaps.v[k].end, p->lo, p->hi, tol);
+    } else {
+        for (int k = 0; k < ngap && !hidden; k++)
+            hidden = union_add(w, &u, gap[k].start, gap[k].end, p->lo, p->hi, tol);
+    }
+    if (hidden < 0)
+        return SP_ERR_NOMEM;
+    if (hidden) {
+        w->c.dropped++;
+        return SP_OK;
+    }
     size_t tests = 0;
-    int hidden = 0, nwild = t->nmask - t->ntree; /* wild: tested for all */
+    int nwild = t->nmask - t->ntree; /* wild: tested for all */
+    double px = p->px, pz = p->pz, npz = -pz, *pj = w->pj;
+    const double *vx = w->vx, *vz = w->vz;
+    for (int k = 0; k < w->nv; k++) /* the same operations as occ_project */
+        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
     for (int q = 0; q < w->nrun + 1 && !hidden; q++) {
         int pos = q < w->nrun ? w->run[q].pos : t->ntree;
         int cnt = q < w->nrun ? w->run[q].cnt : nwild;
         tests += (size_t)cnt;
+        if (q < w->nrun && w->run[q].v0 >= 0) { /* case 2 for the whole group */
+            const double *v = pj + w->run[q].v0;
+            double lo = v[0], hi = v[0];
+            for (int k = 1; k <= cnt; k++)
+                lo = dmin(lo, v[k]), hi = dmax(hi, v[k]);
+            s0 = lo < h0 ? h0 : lo;
+            s1 = hi > h1 ? h1 : hi;
+            if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
+                return SP_ERR_NOMEM;
+            continue;
+        }
         if (q < w->nrun && run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
             if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
                 return SP_ERR_NOMEM;
@@ -940,6 +1115,7 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
         w->cand[w->ncand++] = k;
     if (make_runs(t, w))
         return SP_ERR_NOMEM;
+    w->nv = 0; /* no run is fast: no group */
     sp_extents_clear(&w->ug);
     return eval_point(t, e, p, h0, h1, o, w, r, buf);
 }
@@ -1036,6 +1212,10 @@ static void thread_ws_free(thread_ws *w)
     free(w->stack);
     free(w->cand);
     free(w->run);
+    free(w->run2);
+    free(w->vx);
+    free(w->vz);
+    free(w->pj);
     free(w->cb);
     free(w->sh);
     free(w->own);
@@ -1052,7 +1232,8 @@ static size_t thread_ws_bytes(const thread_ws *w)
 {
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
-               (size_t)w->cap_run * sizeof(occ_run) +
+               (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
+               3 * (size_t)w->cap_v * sizeof(double) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
