@@ -101,6 +101,17 @@ grep -q "^scanplane 8$" edge2_plain/frame_0000.hiro && grep -q "^scanplane 6$" e
   { echo "FAIL: the boxes do not begin where the bands do"; fail=1; }
 # 2 frames on 3 ranks, 2 lines (a rank with no lines)
 nps=3 one one2l 2-3 "--set preset=mark1 --set scanplanes=2 --set samples=4096" --allow-empty
+# a shared frame that rank 0 cannot write (its point file's name is a
+# folder): every rank fails, mpirun exits non-zero, none of its files appear
+for st in "" --stream; do
+  rm -rf bad && mkdir -p bad/frame_0002.hiro
+  if mpi 3 "$sp" render -o bad --frames 2 $small --threads 1 $st 2>bad.log; then
+    echo "FAIL: a shared frame that cannot be written succeeded ($st)"; fail=1
+  fi
+  grep -q "frame_0002.hiro: cannot rename into place" bad.log ||
+    { echo "FAIL: no message naming the point file ($st)"; cat bad.log; fail=1; }
+  [ "$(ls bad)" = frame_0002.hiro ] || { echo "FAIL: a failed shared frame left files ($st)"; ls bad; fail=1; }
+done
 
 pts=plain/frame_0002.hiro
 fringe_into() { # DIR SCANPLANES THREADS LAUNCH...
