@@ -39,6 +39,10 @@ static const char HELP[] =
     "  -o, --output DIR   output directory (created if needed; required)\n"
     SP_CLI_FRAMES_HELP("all")
     "  --formats LIST     fringe formats, comma separated (default npy,png,raw)\n"
+    "  --clip P           map the [P, 100-P] percentiles of each frame to the byte\n"
+    "                     levels instead of [min, max] (png and raw; 0 <= P < 50,\n"
+    "                     default 0)\n"
+    "  --png-bits B       8 (default) or 16\n"
     "  --no-preview       skip the preview images\n"
     "  --no-view          skip the view sweeps\n"
     "  --view-count N     eye positions in each view sweep (default 7)\n"
@@ -59,6 +63,7 @@ typedef struct render_args {
     int allow_empty; /* --allow-empty: write frames that image nothing */
     int stream;      /* --stream: band by band (render_stream.c), no views */
     int shared;      /* fewer frames than processes: each frame shared (render_share.c) */
+    sp_encode_opts enc; /* --clip, --png-bits */
 } render_args;
 
 /* Mean depth of the visible points: where the view sweep focuses. */
@@ -75,7 +80,7 @@ static double mean_depth(const sp_pointset *ps)
 /* The fringe files of one frame; with fr == NULL only the checks that
  * writing them would make (run before any work). */
 static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float *fr,
-                               const char *stem, const char *formats)
+                               const char *stem, const char *formats, const sp_encode_opts *eo)
 {
     if (strlen(stem) > 4096)
         return sp_fail(ctx, SP_ERR_INVALID, "%.64s...: output path too long", stem);
@@ -92,9 +97,7 @@ static sp_status write_fringes(sp_context *ctx, const sp_display *d, const float
     }
     if (n == 0)
         return SP_OK;
-    sp_encode_opts eo;
-    sp_encode_opts_default(&eo);
-    return fr ? sp_encode_write(ctx, d, fr, &eo, pp, n) : sp_encode_check(ctx, d, &eo, pp, n);
+    return fr ? sp_encode_write(ctx, d, fr, eo, pp, n) : sp_encode_check(ctx, d, eo, pp, n);
 }
 
 /* Time since *t0 into the report's stage (if any); *t0 moves on. */
@@ -142,15 +145,15 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
     memset(&ps, 0, sizeof ps);
     s = ra->rep && root ? sp_rr_frame(ctx, ra->rep, f) : SP_OK;
     if (!s && ra->shared) {
-        s = sp_render_share_frame(ctx, sc, d, o, f, stem, ra->stream ? ra->formats : NULL, fr,
-                                  &st, &depth, &npoints);
+        s = sp_render_share_frame(ctx, sc, d, o, f, stem, ra->stream ? ra->formats : NULL,
+                                  &ra->enc, fr, &st, &depth, &npoints);
         stage_done(ra, SP_RR_FRINGE, &t0);
         if (!root) { /* the rest is rank 0's */
             sp_status c = sp_commit_end(ctx, s == SP_OK);
             return s ? s : c;
         }
     } else if (!s && ra->stream) {
-        s = sp_render_stream_frame(ctx, sc, d, o, f, stem, ra->formats, &st);
+        s = sp_render_stream_frame(ctx, sc, d, o, f, stem, ra->formats, &ra->enc, &st);
         stage_done(ra, SP_RR_FRINGE, &t0);
     } else if (!s) {
         s = sp_occlude_scene(ctx, sc, d, f, o, &ps, &st);
@@ -168,7 +171,7 @@ static sp_status render_frame(sp_context *ctx, sp_scene *sc, const sp_display *d
         }
     }
     if (!s && !ra->stream) {
-        s = write_fringes(ctx, d, fr, stem, ra->formats);
+        s = write_fringes(ctx, d, fr, stem, ra->formats, &ra->enc);
         stage_done(ra, SP_RR_ENCODE, &t0);
     }
     if (!s && ra->preview) {
@@ -236,6 +239,20 @@ static int parse_args(int argc, char **argv, sp_cli_common *c, sp_occlude_opts *
             ra->report = 0;
         } else if (!strcmp(a, "--allow-empty")) {
             ra->allow_empty = 1;
+        } else if (!strcmp(a, "--clip") || !strcmp(a, "--png-bits")) {
+            const char *v = ++i < argc ? argv[i] : NULL;
+            char *end = NULL;
+            double x = v ? strtod(v, &end) : 0;
+            if (!v)
+                return sp_cli_usage(argv[0], "%s needs a value", a);
+            if (a[2] == 'c' && (end == v || *end || !(x >= 0 && x < 50)))
+                return sp_cli_usage(argv[0], "--clip expects a number in [0, 50), got '%s'", v);
+            if (a[2] == 'p' && strcmp(v, "8") && strcmp(v, "16"))
+                return sp_cli_usage(argv[0], "--png-bits expects 8 or 16, got '%s'", v);
+            if (a[2] == 'c')
+                ra->enc.clip_percentile = x;
+            else
+                ra->enc.png_bits = atoi(v);
         } else if (!strcmp(a, "--stream")) {
             ra->stream = 1;
         } else if (a[0] == '-' && a[1]) {
@@ -278,7 +295,8 @@ static int render_main(int argc, char **argv)
     sp_cli_common_init(&c);
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
-    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0, 0, 0};
+    render_args ra = {NULL, NULL, "all", "npy,png,raw", 1, 1, 7, 0, 0, 1, NULL, 0, 0, 0, {0, 8}};
+    sp_encode_opts_default(&ra.enc);
     int r = parse_args(argc, argv, &c, &o, &ra);
     if (r)
         return r < 0 ? 0 : r;
@@ -312,7 +330,7 @@ static int render_main(int argc, char **argv)
     char stem0[4096], base0[4096];
     snprintf(base0, sizeof base0, "%s/frame", ra.outdir);
     sp_cli_frame_path(stem0, sizeof stem0, base0, f0);
-    if (write_fringes(ctx, d, NULL, stem0, ra.formats)) { /* outputs checked before work */
+    if (write_fringes(ctx, d, NULL, stem0, ra.formats, &ra.enc)) { /* outputs checked before work */
         sp_scene_free(&sc);
         return sp_cli_error(ctx);
     }

@@ -69,11 +69,13 @@ sp_status sp_rr_merge(sp_context *ctx, sp_render_report *r, const char *buf, siz
 sp_status sp_rr_gather(sp_context *ctx, sp_render_report *r);
 
 /* A frame of `render --stream` (render_stream.c): occlusion, point file
- * stem.hiro and fringe files stem.<each of formats> band by band, with
- * the bytes of the whole-frame render; *st the whole frame's statistics. */
+ * stem.hiro and fringe files stem.<each of formats> (encoded by eo) band by
+ * band, with the bytes of the whole-frame render; *st the whole frame's
+ * statistics. */
 sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
                                  const sp_occlude_opts *o, int frame, const char *stem,
-                                 const char *formats, sp_occlude_stats *st);
+                                 const char *formats, const sp_encode_opts *eo,
+                                 sp_occlude_stats *st);
 
 /* The statistics of two bands summed into *t (render_stream.c). */
 void sp_cli_add_stats(sp_occlude_stats *t, const sp_occlude_stats *b);
@@ -86,8 +88,8 @@ void sp_cli_add_stats(sp_occlude_stats *t, const sp_occlude_stats *b);
  * frame's on rank 0. */
 sp_status sp_render_share_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
                                 const sp_occlude_opts *o, int frame, const char *stem,
-                                const char *formats, float *fr, sp_occlude_stats *st,
-                                double *depth, size_t *points);
+                                const char *formats, const sp_encode_opts *eo, float *fr,
+                                sp_occlude_stats *st, double *depth, size_t *points);
 
 /* The view stage of render (render_views.c): the sweep of `count` eyes
  * across the view zone focused at `focus`, written as

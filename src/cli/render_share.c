@@ -204,7 +204,7 @@ static sp_status round_gather(sp_context *ctx, const sp_display *d, frame_sink *
 
 /* Rank 0 opens the point file (and with formats the band-by-band encoder). */
 static sp_status sink_open(sp_context *ctx, const sp_display *d, frame_sink *k,
-                           const char *stem, const char *formats)
+                           const char *stem, const char *formats, const sp_encode_opts *eo)
 {
     char paths[8][4200];
     const char *pp[8];
@@ -218,7 +218,7 @@ static sp_status sink_open(sp_context *ctx, const sp_display *d, frame_sink *k,
             n++;
         }
     }
-    sp_status s = n > 0 ? sp_encode_stream_open(ctx, d, NULL, pp, n, &k->es) : SP_OK;
+    sp_status s = n > 0 ? sp_encode_stream_open(ctx, d, eo, pp, n, &k->es) : SP_OK;
     if (!s)
         s = sp_atomic_open(ctx, &k->hiro, k->hiro_name);
     if (!s && (s = sp_hiro_put_head(ctx, k->hiro.f, k->hiro_name)))
@@ -232,8 +232,8 @@ static sp_status sink_open(sp_context *ctx, const sp_display *d, frame_sink *k,
 
 sp_status sp_render_share_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
                                 const sp_occlude_opts *o, int frame, const char *stem,
-                                const char *formats, float *fr, sp_occlude_stats *st,
-                                double *depth, size_t *points)
+                                const char *formats, const sp_encode_opts *eo, float *fr,
+                                sp_occlude_stats *st, double *depth, size_t *points)
 {
     int procs = sp_par_size(), me = sp_par_rank(), root = sp_par_root();
     int band = band_rows(d, procs, formats != NULL);
@@ -252,7 +252,7 @@ sp_status sp_render_share_frame(sp_context *ctx, const sp_scene *sc, const sp_di
                       ? sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a band")
                       : SP_OK;
     if (!s && root)
-        s = sink_open(ctx, d, &k, stem, formats);
+        s = sink_open(ctx, d, &k, stem, formats, eo);
     int opened = root && !s;
     if (sp_par_agree(ctx, s != SP_OK))
         s = s ? s : SP_ERR_IO;

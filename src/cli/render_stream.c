@@ -88,7 +88,8 @@ static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
 
 sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
                                  const sp_occlude_opts *o, int frame, const char *stem,
-                                 const char *formats, sp_occlude_stats *st)
+                                 const char *formats, const sp_encode_opts *eo,
+                                 sp_occlude_stats *st)
 {
     char paths[8][4200], hiro[4200];
     const char *pp[8];
@@ -102,7 +103,7 @@ sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_d
     if (!(b.rows = malloc((size_t)band * (size_t)d->samples * sizeof *b.rows)))
         return sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a band of %d lines", band);
     if (n > 0)
-        s = sp_encode_stream_open(ctx, d, NULL, pp, n, &b.es);
+        s = sp_encode_stream_open(ctx, d, eo, pp, n, &b.es);
     sp_atomic_file hf;
     if (!s)
         s = sp_atomic_open(ctx, &hf, hiro);

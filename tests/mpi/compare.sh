@@ -76,7 +76,7 @@ one() { # NAME FRAMES DISPLAY EXTRA... (ranks: $nps)
   done
 }
 one one1 2 "$small"
-nps=3 one one1s 2 "$small" --stream
+nps=3 one one1s 2 "$small" --stream --clip 1 --png-bits 16
 # Mark I lines, bands of 16: the streamed run takes 3 rounds of bands on 2
 # ranks
 nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=70 --set samples=32768" --stream --no-preview

@@ -5,7 +5,8 @@
  * .npy .png .raw and their sidecars, the previews; on the tumbling cubes
  * (wireframe, 3 frames) and the dense bunny (when glmark2-data's bunny is
  * installed), on displays whose line counts are not a multiple of the band
- * (so that the last band is short), with 1 and 2 threads.  The report says
+ * (so that the last band is short), with 1 and 2 threads; and with
+ * --clip 2.5 --png-bits 16 (the percentiles gathered band by band).  The report says
  * why there are no views, and no spill file is left behind.
  */
 #include "harness.h"
@@ -97,6 +98,24 @@ TEST(wireframe_frames)
                 "cubes");
 }
 
+TEST(clip_and_16_bits)
+{
+    /* the byte mapping from the clip percentiles (gathered band by band), 16-bit PNG */
+    check_scene("", "1", "--set preset=mark1 --set scanplanes=40 --set samples=4096 --clip 2.5 "
+                "--png-bits 16", "clip");
+    /* and they do change the files: not the min-max 8-bit ones */
+    size_t na = 0, nb = 0;
+    char *a = slurp("stream_whole_clip/frame_0001.raw", &na);
+    CHECK(run("render -o stream_whole_plain --frames 1 --set preset=mark1 --set scanplanes=40 "
+              "--set samples=4096 --no-view -q") == 0);
+    char *b = slurp("stream_whole_plain/frame_0001.raw", &nb);
+    CHECK(a && b && na == nb && memcmp(a, b, na) != 0);
+    free(a);
+    free(b);
+    CHECK(run("render -o stream_bad_clip --clip 50 --stream -q") == 2);
+    CHECK(run("render -o stream_bad_clip --png-bits 12 --stream -q") == 2);
+}
+
 TEST(dense_bunny)
 {
     struct stat st;
@@ -121,6 +140,7 @@ TEST(stream_errors_leave_nothing)
 int main(void)
 {
     RUN(wireframe_frames);
+    RUN(clip_and_16_bits);
     RUN(dense_bunny);
     RUN(stream_errors_leave_nothing);
     return sp_test_summary();
