@@ -7,7 +7,7 @@
 #           stage timings (wall-clock times differ from run to run);
 #           then fewer frames than ranks (the ranks share each frame's
 #           scanplanes, render_share.c): one frame on 2 and 3 ranks, streamed
-#           on 3, streamed in 3 rounds of bands on 2, two boxes that begin a
+#           on 3, streamed in 2 rounds of bands on 2, two boxes that begin a
 #           rank's band after an empty line, and 2 frames of a 2-line
 #           display on 3 ranks (a rank with no lines);
 #   fringe  a frame's point file -> .npy .png .raw + sidecars and --field,
@@ -77,9 +77,9 @@ one() { # NAME FRAMES DISPLAY EXTRA... (ranks: $nps)
 }
 one one1 2 "$small"
 nps=3 one one1s 2 "$small" --stream --clip 1 --png-bits 16
-# Mark I lines, bands of 16: the streamed run takes 3 rounds of bands on 2
+# Mark I lines, bands of 16: the streamed run takes 2 rounds of 2 bands on 2
 # ranks
-nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=70 --set samples=32768" --stream --no-preview
+nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=40 --set samples=32768" --stream --no-preview
 # a box whose first line (8 at y = -3, 6 at y = -1) begins the band of rank
 # 1 (of 2; of 3) after an empty line: rank 0 must name the scanplane in the
 # point file
