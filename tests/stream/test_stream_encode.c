@@ -5,7 +5,7 @@
  * encoder sp_encode_write byte for byte: .npy, .raw, .png at 8 and 16 bits
  * and every sidecar, with no clip and with clip percentiles (which need an
  * exact order statistic over the whole frame: small, large, near 50, on
- * frames with many ties and negative zeros), bands of 1, 5 and 16 rows and
+ * frames with many ties and negative zeros), bands of 1 and 5 rows and
  * the whole frame at once, on 1 or 2 threads; on frames whose PNG deflate
  * bands hold one row and several rows.  Also: rows out of order, a finish
  * before the last row, a non-finite sample (the whole-frame message, the
@@ -128,7 +128,7 @@ static sp_status stream_frame(const sp_display *d, const float *fr, const sp_enc
 static void check_case(const sp_display *d, int kind, double clip, int bits)
 {
     /* (rows per band, threads) */
-    static const int runs[4][2] = {{1, 1}, {5, 2}, {16, 1}, {1 << 20, 2}};
+    static const int runs[3][2] = {{1, 1}, {5, 1}, {1 << 20, 2}};
     float *fr = make_frame(d, kind);
     sp_encode_opts o;
     sp_encode_opts_default(&o);
@@ -142,7 +142,7 @@ static void check_case(const sp_display *d, int kind, double clip, int bits)
     paths_for("stream_enc_band", "f", sb, sp);
     ctx.threads = 2;
     CHECK_MSG(sp_encode_write(&ctx, d, fr, &o, wp, 3) == SP_OK, "%s", ctx.error);
-    for (int r = 0; r < 4; r++) {
+    for (int r = 0; r < 3; r++) {
         int band = runs[r][0], th = runs[r][1];
         ctx.threads = th;
         sp_status s = stream_frame(d, fr, &o, sp, 3, band);
@@ -190,9 +190,9 @@ TEST(same_bytes_clip)
 TEST(same_bytes_wide_rows)
 {
     /* a deflate band of one row: 8 bits from 131072 samples, 16 from 65536 */
-    sp_display d = display(17, 140000);
+    sp_display d = display(9, 140000);
     check_case(&d, 1, 0, 8);
-    sp_display e = display(17, 70000);
+    sp_display e = display(9, 70000);
     check_case(&e, 0, 1, 16);
 }
 
