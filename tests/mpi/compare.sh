@@ -7,7 +7,7 @@
 #           stage timings (wall-clock times differ from run to run);
 #           then fewer frames than ranks (the ranks share each frame's
 #           scanplanes, render_share.c): one frame on 2 and 3 ranks, streamed
-#           on 3, streamed in 3 rounds of bands on 2, two boxes that begin a
+#           on 3, streamed in 2 rounds of bands on 2, two boxes that begin a
 #           rank's band after an empty line, and 2 frames of a 2-line
 #           display on 3 ranks (a rank with no lines);
 #   fringe  a frame's point file -> .npy .png .raw + sidecars and --field,
@@ -76,10 +76,10 @@ one() { # NAME FRAMES DISPLAY EXTRA... (ranks: $nps)
   done
 }
 one one1 2 "$small"
-nps=3 one one1s 2 "$small" --stream
-# Mark I lines, bands of 16: the streamed run takes 3 rounds of bands on 2
+nps=3 one one1s 2 "$small" --stream --clip 1 --png-bits 16
+# Mark I lines, bands of 16: the streamed run takes 2 rounds of 2 bands on 2
 # ranks
-nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=70 --set samples=32768" --stream --no-preview
+nps=2 one one1r 1 "--set preset=mark1 --set scanplanes=40 --set samples=32768" --stream --no-preview
 # a box whose first line (8 at y = -3, 6 at y = -1) begins the band of rank
 # 1 (of 2; of 3) after an empty line: rank 0 must name the scanplane in the
 # point file
@@ -101,6 +101,17 @@ grep -q "^scanplane 8$" edge2_plain/frame_0000.hiro && grep -q "^scanplane 6$" e
   { echo "FAIL: the boxes do not begin where the bands do"; fail=1; }
 # 2 frames on 3 ranks, 2 lines (a rank with no lines)
 nps=3 one one2l 2-3 "--set preset=mark1 --set scanplanes=2 --set samples=4096" --allow-empty
+# a shared frame that rank 0 cannot write (its point file's name is a
+# folder): every rank fails, mpirun exits non-zero, none of its files appear
+for st in "" --stream; do
+  rm -rf bad && mkdir -p bad/frame_0002.hiro
+  if mpi 3 "$sp" render -o bad --frames 2 $small --threads 1 $st 2>bad.log; then
+    echo "FAIL: a shared frame that cannot be written succeeded ($st)"; fail=1
+  fi
+  grep -q "frame_0002.hiro: cannot rename into place" bad.log ||
+    { echo "FAIL: no message naming the point file ($st)"; cat bad.log; fail=1; }
+  [ "$(ls bad)" = frame_0002.hiro ] || { echo "FAIL: a failed shared frame left files ($st)"; ls bad; fail=1; }
+done
 
 pts=plain/frame_0002.hiro
 fringe_into() { # DIR SCANPLANES THREADS LAUNCH...
