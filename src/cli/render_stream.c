@@ -20,22 +20,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Sums, but a peak stays a peak. */
-static void add_stats(sp_occlude_stats *t, const sp_occlude_stats *b)
+/* The statistics of several bands: every field of sp_occlude_stats is a
+ * count over lines (summed) but scratch_bytes, a peak (the larger kept);
+ * taken field by field as size_t, so that a field added later is summed
+ * too. */
+_Static_assert(sizeof(sp_occlude_stats) % sizeof(size_t) == 0,
+               "sp_occlude_stats holds size_t counts only");
+void sp_cli_add_stats(sp_occlude_stats *t, const sp_occlude_stats *b)
 {
+    enum { N = sizeof(sp_occlude_stats) / sizeof(size_t) };
+    size_t tv[N], bv[N];
     size_t peak = t->scratch_bytes > b->scratch_bytes ? t->scratch_bytes : b->scratch_bytes;
-    t->points_edges += b->points_edges;
-    t->points_culled += b->points_culled;
-    t->points_dropped += b->points_dropped;
-    t->points_out += b->points_out;
-    t->points_dense += b->points_dense;
-    t->points_facets += b->points_facets;
-    t->masks += b->masks;
-    t->tests += b->tests;
-    t->shadows += b->shadows;
-    t->nodes += b->nodes;
-    t->groups += b->groups;
-    t->points_cloud += b->points_cloud;
+    memcpy(tv, t, sizeof tv);
+    memcpy(bv, b, sizeof bv);
+    for (int i = 0; i < N; i++)
+        tv[i] += bv[i];
+    memcpy(t, tv, sizeof tv);
     t->scratch_bytes = peak;
 }
 
@@ -76,7 +76,7 @@ static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
     sp_status s = sp_occlude_scene(b->ctx, b->sc, b->d, b->frame, &ob, &ps, &bst);
     if (s)
         return s;
-    add_stats(st, &bst);
+    sp_cli_add_stats(st, &bst);
     s = sp_hiro_put_lines(b->ctx, b->hiro, b->hiro_name, &ps, j0, j0 + k - 1, &b->at);
     if (!s)
         s = sp_fringe_rows(b->ctx, b->d, &ps, j0, k, b->rows);
@@ -88,7 +88,8 @@ static sp_status one_band(band_run *b, int j0, int k, sp_occlude_stats *st)
 
 sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_display *d,
                                  const sp_occlude_opts *o, int frame, const char *stem,
-                                 const char *formats, sp_occlude_stats *st)
+                                 const char *formats, const sp_encode_opts *eo,
+                                 sp_occlude_stats *st)
 {
     char paths[8][4200], hiro[4200];
     const char *pp[8];
@@ -102,7 +103,7 @@ sp_status sp_render_stream_frame(sp_context *ctx, const sp_scene *sc, const sp_d
     if (!(b.rows = malloc((size_t)band * (size_t)d->samples * sizeof *b.rows)))
         return sp_fail(ctx, SP_ERR_NOMEM, "render: out of memory for a band of %d lines", band);
     if (n > 0)
-        s = sp_encode_stream_open(ctx, d, NULL, pp, n, &b.es);
+        s = sp_encode_stream_open(ctx, d, eo, pp, n, &b.es);
     sp_atomic_file hf;
     if (!s)
         s = sp_atomic_open(ctx, &hf, hiro);

@@ -2,11 +2,11 @@
  * view_fast.c -- the fast path of the eye views: several views of one frame
  * (a sweep of eyes or of focus depths, or a single view) computed together.
  *
- * What it computes: exactly the direct sums of view.c (same geometry, same
+ * What it computes: the direct sums of view.c (same geometry, same
  * samples), I_j(x_c) = | sum_q K(c, q) G_j(q) |^2 with
  *     K(c, q) = dp exp(i (2 pi f_c (p_q - X_e) - k (r_cq - r_c0))),
  *     r_cq = sqrt((p_q - x_c)^2 + (Z_e - z_f)^2),
- * G_j the baseband pupil field of line j.  Two things change:
+ * G_j the baseband pupil field of line j.  Four things change:
  *
  * 1. Sharing.  The zero-padded spectrum of a line (the r2c FFT of M >= 2 N
  *    samples, the largest single cost of a view) depends only on the line
@@ -14,35 +14,65 @@
  *    computed once per line for all the views.  Views with the same pupil
  *    (a focus sweep) also share the band selection and the pupil FFT.
  *
- * 2. The eye's sum as a convolution.  The per-column phase r_c0 does not
+ * 2. The pupil field, pruned.  Of the length-Q inverse DFT that carries
+ *    the band to the pupil grid (period M pitch, 92 mm for Mark I) only the
+ *    P samples across the pupil (3 mm) are used.  With Q = qk ql (ql a
+ *    power of two, spv_geom) and the input index n = qk n1 + r:
+ *        G_q = sum_{r < qk} e^{i 2 pi r q / Q} Y_r[q mod ql],
+ *        Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql},
+ *    qk FFTs of length ql on the decimated band (one strided FFTW plan) and
+ *    qk P twiddled sums: the first step of Cooley-Tukey with the second
+ *    step evaluated at the outputs used only.  Exact (a reordering of the
+ *    same sum); for Mark I 10 x 2048 points plus 10 x 667 sums instead of
+ *    one FFT of 20250 (2.5-3 times faster).
+ *
+ * 3. The eye's sum as a convolution.  The per-column phase r_c0 does not
  *    change |.|^2; without it K depends on x_c - p_q only:
  *        a_c = sum_q W_q h(x_c - p_q),  W_q = dp exp(i 2 pi f_c (p_q - X_e)) G_q,
  *        h(s) = exp(-i k (sqrt(s^2 + L^2) - L)),  L = Z_e - z_f.
  *    The columns are m pupil steps apart (spv_geom.conv_m: the automatic
  *    span is widened, by less than a step per column, to make it so), so
- *    with t = c m + P - 1 - q the sum is a linear convolution of W (P
- *    samples) with h_t = h(x_0 - p_{P-1} + t dp), t < L_h = (C - 1) m + P,
- *    read at every m-th output.  It is evaluated by FFT: length F = m F'
- *    >= L_h (F' >= C, 2-3-5 smooth), X = FFT_F(W), Z_k = X_k H_k with
- *    H = FFT_F(h) e^{i 2 pi k (P - 1) / F} / F, and the outputs t = P - 1 +
- *    c m are the inverse DFT of length F' of the folded spectrum
- *    Y_k' = sum_l Z_{k' + l F'} (decimation in frequency: e^{i 2 pi (k' +
- *    l F') c m / F} = e^{i 2 pi k' c / F'}).  A circular convolution of
- *    length F >= L_h equals the linear one on the outputs used (their lags
- *    t - q lie in [0, L_h)), so nothing is approximated: the results equal
- *    the direct sum to rounding (measured: largest difference 6e-11 of the
- *    image maximum, most of it the float rounding of the images;
- *    tests/view/test_view_fast.c).
+ *    with q = m q1 + r the sum splits into m polyphase convolutions,
+ *        a_c = sum_{r < m} sum_{q1} W_{m q1 + r} g_r[c - q1],
+ *        g_r[u] = h_{m u + P - 1 - r},  h_t = h(x_0 - p_{P-1} + t dp),
+ *    t in [0, L_h), L_h = (C - 1) m + P, each a circular convolution of
+ *    length Fp >= C - 1 + ceil(P / m) (fold_length): the m transforms of
+ *    the components of W (W's samples m q1 + r as row r of an m x Fp
+ *    array, one FFTW plan for the m rows), times the kernel's, H_r =
+ *    FFT(g_r) / Fp (per view), summed over r, and one inverse FFT of
+ *    length Fp gives the C columns.  A circular convolution of that length
+ *    equals the linear one on the outputs used (their lags u lie in
+ *    [C - Fp, C) without overlap): nothing is approximated.
  *
- * Cost per line, Mark I at 600 mm (M = 92160, Q = 32768, P ~ 1070, 793
- * columns, m ~ 17): one r2c of M shared, then per view a pupil FFT of Q
- * and a convolution FFT of F ~ 17k plus one of F' ~ 1k, instead of the
- * direct path's cols x P kernel (845k sincos per view) and 845k complex
- * multiply-adds per line.  Figures: `scanplane bench`, docs/view.md.
+ * 4. Single precision per eye.  The line's spectrum (the shared r2c) and
+ *    every table (band factors, twiddles, carrier, the kernel and its FFT)
+ *    are computed in double; the per-eye, per-line work (band products,
+ *    pupil transform, twiddled sums, convolution, inverse) runs in float
+ *    (fftw3f): half the memory traffic and twice the SIMD width.  Its
+ *    rounding, about 1e-7 relative per operation growing as log2 of the
+ *    FFT lengths, is measured against the direct double-precision sums:
+ *    largest difference 5e-7 of the image maximum over the tests'
+ *    views and sweeps (tests/view/test_view_fast.c, every split of the
+ *    pupil transform in tests/view/test_view_pruned.c; tolerance 2e-6),
+ *    6e-7 in `bench`; relative rms 2-3.5e-7 on the demo's 7-eye sweep,
+ *    whose PNGs differ in 18 of 3.2 million pixels, by one grey level.
+ *    That is 1000 times below the pupil sampling's own error (3e-4 rms,
+ *    docs/view.md); the .npy images are float32 already.
+ *
+ * Plans are taken from the process's cache (view_plans.c): planning even
+ * with FFTW_ESTIMATE cost as much as a view's per-eye work.
+ *
+ * Cost per line, Mark I at 600 mm (M = 92160, Q = 20480 = 10 x 2048,
+ * P = 667, 793 columns, m = 10, Fp = 1024): one r2c of M shared (double),
+ * then per view the band's nb ~ 11000 products, 10 FFTs of 2048 and 6670
+ * twiddled products, 10 FFTs of 1024, 10240 products and one FFT of
+ * 1024, instead of the direct path's cols x P kernel (529k sincos per
+ * view) and 529k complex multiply-adds per line.  Figures: `scanplane
+ * bench`, docs/view.md.
  *
  * References: the angular spectrum and the imaging model in view.c;
- * decimation in frequency, e.g. Oppenheim & Schafer, "Discrete-Time Signal
- * Processing", 9.3.
+ * Cooley-Tukey and its pruning, polyphase decomposition, e.g. Oppenheim &
+ * Schafer, "Discrete-Time Signal Processing", 9.3-9.5 and 4.7.
  */
 #include "view/view_internal.h"
 
@@ -67,69 +97,95 @@ static int smooth_int(double v)
     }
 }
 
-/* An FFTW plan of one kind and length, shared by the views that need it. */
+/* The convolution length Fp >= n: the next power of two unless it is
+ * more than 1.5 times the next 2-3-5 smooth length (FFTW took 7.4 us for
+ * 10 single-precision DFTs of 1024 points, 12.2 us for 864). */
+static int fold_length(double n)
+{
+    int smooth = smooth_int(n);
+    long p2 = 1;
+    while (p2 < smooth)
+        p2 *= 2;
+    return p2 <= 1.5 * smooth ? (int)p2 : smooth;
+}
+
+/* A plan from the process's cache (view_plans.c), to release. */
 typedef struct fast_plan {
-    int kind; /* 0: backward out of place (pupil), 1: forward out of place
-                 (convolution), 2: backward in place (fold)                */
-    int n;
-    fftw_plan plan;
+    spv_plan_kind kind;
+    void *plan;
+    int owned;
 } fast_plan;
+
+/* A run of band bins b0 .. b0 + n - 1 whose spectrum values are
+ * T[t0 + dir (b - b0)] (conjugated when dir < 0: bins m mod M above M/2)
+ * and whose pupil FFT slots slot0 + (b - b0) do not wrap. */
+typedef struct band_run {
+    int b0, n, dir;
+    long t0, slot0;
+} band_run;
+
+#define MAX_RUNS 8 /* nb <= Q < M: the band meets each of 0, M/2, M at most
+                      once and the slots wrap at most once                 */
 
 /* One view. */
 typedef struct fast_view {
     const spv_geom *g;
     int pupil;              /* index of the pupil group whose field it uses */
     int F, Fp;              /* convolution length F = m Fp, fold length Fp  */
-    double complex *H;      /* F: FFT(h) e^{i 2 pi k (P - 1) / F} / F        */
-    fftw_plan fwd, inv;
+    float complex *H;       /* m rows of Fp: FFT_Fp(g_r) / Fp, the polyphase
+                               components of the eye's kernel               */
+    fftwf_plan fwd, inv;    /* m strided forward DFTs of Fp; inverse of Fp  */
     float *img;
 } fast_view;
 
 /* Views that share one pupil field (same eye, band and pupil grid). */
 typedef struct fast_pupil {
     const spv_geom *g;      /* the first view of the group                 */
-    double complex *S;      /* nb band factors                             */
-    long *bin;              /* nb: index into the r2c spectrum, negative for
-                               the conjugate of bin -bin (m mod M > M/2)    */
-    double complex *carrier;/* P: dp exp(i 2 pi f_c (p_q - X_e))           */
-    long slot0;             /* pupil FFT slot of band bin 0 ((m_lo - m_c) mod Q) */
-    fftw_plan c2c;
+    float complex *S;       /* nb band factors                             */
+    band_run run[MAX_RUNS]; /* where the band's bins come from and go      */
+    int nrun;
+    float complex *carrier; /* P: dp exp(i 2 pi f_c (p_q - X_e))           */
+    float complex *tw;      /* qk x P: exp(i 2 pi r q / Q), shared by the groups
+                               of one (Q, qk, P); owned when tw_owner       */
+    int tw_owner;
+    fftwf_plan many;        /* qk DFTs of length ql, input stride qk        */
 } fast_pupil;
 
 typedef struct fast_job {
-    int n, npupil, nplan, nwork;
+    int n, npupil, nplan;
     fast_view *v;
     fast_pupil *pu;
-    fast_plan *plans;
+    fast_plan *plans;       /* every plan taken, to release               */
     fftw_plan r2c;
     const spv_geom *g0;     /* common M, N, rows                           */
     int Qmax, Fmax, Fpmax, Pmax;
 } fast_job;
 
-/* Per-thread buffers.  Inputs of the out-of-place FFTs keep their zeros:
- * a pupil group writes its band slots into gin and clears them after its
+/* Per-thread buffers: the line and its spectrum in double, the per-view
+ * work in float.  Inputs of the out-of-place FFTs keep their zeros: a
+ * pupil group writes its band slots into gin and clears them after its
  * FFT (one buffer that stays in cache, not one per group), and xin is
- * cleared only past the pupil length last written. */
+ * cleared only when its layout changes. */
 typedef struct fast_work {
     double *tin;            /* M (zero past N)                             */
     fftw_complex *T;        /* M/2 + 1                                     */
-    fftw_complex *gin;      /* Qmax: zero but for the band being transformed */
-    fftw_complex *gout;     /* Qmax                                        */
-    fftw_complex *W;        /* npupil x Pmax: the pupil fields of the line */
-    fftw_complex *xin;      /* Fmax (zero past xlen)                       */
-    fftw_complex *xout;     /* Fmax                                        */
-    fftw_complex *Y;        /* Fpmax                                       */
-    int xlen;
+    fftwf_complex *gin;     /* Qmax: zero but for the band being transformed */
+    fftwf_complex *gout;    /* Qmax                                        */
+    fftwf_complex *W;       /* npupil x Pmax: the pupil fields of the line */
+    fftwf_complex *xin;     /* Fmax: m rows of Fp, zero past W's components */
+    fftwf_complex *xout;    /* Fmax                                        */
+    fftwf_complex *Y;       /* Fpmax                                       */
+    int xm, xfp, xp;        /* the layout of xin last written (m, Fp, P)   */
 } fast_work;
 
 /* a b for finite values, without C99's NaN-recovery branch.  The result is
- * built through its two-double layout (C11 6.2.5p13) rather than CMPLX,
+ * built through its two-float layout (C11 6.2.5p13) rather than CMPLXF,
  * which glibc's complex.h does not define for clang. */
-static inline double complex cmul(double complex a, double complex b)
+static inline float complex cmulf(float complex a, float complex b)
 {
-    double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
-    double complex r;
-    double *parts = (double *)&r;
+    float ar = crealf(a), ai = cimagf(a), br = crealf(b), bi = cimagf(b);
+    float complex r;
+    float *parts = (float *)&r;
     parts[0] = ar * br - ai * bi;
     parts[1] = ar * bi + ai * br;
     return r;
@@ -138,91 +194,155 @@ static inline double complex cmul(double complex a, double complex b)
 static int same_pupil(const spv_geom *a, const spv_geom *b)
 {
     return a->xe == b->xe && a->ze == b->ze && a->pupil == b->pupil && a->Q == b->Q &&
-           a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo && a->nb == b->nb &&
-           a->m_c == b->m_c && a->virtual_only == b->virtual_only;
+           a->qk == b->qk && a->P == b->P && a->p0 == b->p0 && a->m_lo == b->m_lo &&
+           a->nb == b->nb && a->m_c == b->m_c && a->virtual_only == b->virtual_only;
 }
 
-static fftw_plan plan_for(fast_job *j, int kind, int n, fftw_complex *in, fftw_complex *out)
+static void *plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
 {
-    for (int i = 0; i < j->nplan; i++)
-        if (j->plans[i].kind == kind && j->plans[i].n == n)
-            return j->plans[i].plan;
-    fftw_plan p = fftw_plan_dft_1d(n, in, kind == 2 ? in : out,
-                                   kind == 1 ? FFTW_FORWARD : FFTW_BACKWARD, FFTW_ESTIMATE);
-    if (p) {
-        j->plans[j->nplan].kind = kind;
-        j->plans[j->nplan].n = n;
-        j->plans[j->nplan++].plan = p;
-    }
-    return p;
+    fast_plan *p = &j->plans[j->nplan];
+    p->kind = kind;
+    if ((p->plan = spv_fft_plan(kind, n, howmany, &p->owned)))
+        j->nplan++;
+    return p->plan;
 }
 
-/* h on the convolution grid, transformed, with the fold's output shift. */
-static int fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
-                            fftw_complex *buf2)
+/* The polyphase components of the eye's kernel, transformed:
+ *     g_r[u] = h_{m u + P - 1 - r},  h_t = h(s0 + t dp) for 0 <= t < L_h
+ * (0 elsewhere), u in [C - Fp, C) stored at u mod Fp, and
+ * H_r = FFT_Fp(g_r) / Fp, computed in double (setup only, with the double
+ * forward plan of length Fp on buf -> out) and kept in float. */
+static void fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
+                             fftw_complex *out, fftw_plan row_fwd)
 {
-    int m = g->conv_m, L = (g->cols - 1) * m + g->P;
-    double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / g->cols;
+    int m = g->conv_m, C = g->cols, Lh = (C - 1) * m + g->P;
+    double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / C;
     double s0 = x0 - (g->p0 + (g->P - 1) * g->dp);
-    for (int t = 0; t < v->F; t++) {
-        double s = s0 + t * g->dp;
-        /* k (sqrt(s^2 + L^2) - L) written without cancellation */
-        double ph = -g->k * s * s / (hypot(s, g->lprime) + g->lprime);
-        buf[t] = t < L ? cexp(I * ph) : 0;
+    for (int r = 0; r < m; r++) {
+        for (int k = 0; k < v->Fp; k++) {
+            long u = k < C ? k : k - (long)v->Fp;
+            long t = m * u + g->P - 1 - r;
+            double s = s0 + (double)t * g->dp;
+            /* k (sqrt(s^2 + L^2) - L) written without cancellation */
+            double ph = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
+            buf[k] = t >= 0 && t < Lh ? (cos(ph) + I * sin(ph)) / v->Fp : 0;
+        }
+        fftw_execute_dft(row_fwd, buf, out);
+        for (int k = 0; k < v->Fp; k++)
+            v->H[(size_t)r * v->Fp + k] = (float complex)out[k];
     }
-    fftw_execute_dft(v->fwd, buf, buf2);
-    for (int k = 0; k < v->F; k++) {
-        double ph = 2.0 * M_PI * (double)k * (g->P - 1) / v->F;
-        v->H[k] = buf2[k] * cexp(I * ph) / v->F;
-    }
-    return 1;
 }
 
 static void job_free(fast_job *j)
 {
     for (int i = 0; i < j->nplan; i++)
-        fftw_destroy_plan(j->plans[i].plan);
-    if (j->r2c)
-        fftw_destroy_plan(j->r2c);
+        spv_fft_release(j->plans[i].kind, j->plans[i].plan, j->plans[i].owned);
     for (int i = 0; j->v && i < j->n; i++)
-        fftw_free(j->v[i].H);
+        fftwf_free(j->v[i].H);
     for (int i = 0; j->pu && i < j->npupil; i++) {
         free(j->pu[i].S);
-        free(j->pu[i].bin);
         free(j->pu[i].carrier);
+        if (j->pu[i].tw_owner)
+            free(j->pu[i].tw);
     }
     free(j->v);
     free(j->pu);
     free(j->plans);
 }
 
-static int setup_pupil(fast_pupil *pu, const spv_geom *g)
+/* Spectrum index of band bin b, and whether it is the conjugate half. */
+static long band_t_index(const spv_geom *g, int b, int *conj)
+{
+    long i = (g->m_lo + b) % g->M;
+    i = i < 0 ? i + g->M : i;
+    *conj = i > g->M / 2; /* bin 0 and M/2 are never conjugated */
+    return *conj ? g->M - i : i;
+}
+
+/* Cut the band into runs of contiguous spectrum indices and slots. */
+static int band_runs(const spv_geom *g, band_run *run)
+{
+    long slot = (g->m_lo - g->m_c) % g->Q;
+    slot = slot < 0 ? slot + g->Q : slot;
+    int nrun = 0;
+    for (int b = 0; b < g->nb; b++, slot = slot + 1 == g->Q ? 0 : slot + 1) {
+        int conj;
+        long t = band_t_index(g, b, &conj);
+        band_run *r = nrun ? &run[nrun - 1] : NULL;
+        if (r && slot != 0 && r->dir == (conj ? -1 : 1) &&
+            t == r->t0 + (long)r->dir * r->n) {
+            r->n++;
+            continue;
+        }
+        if (nrun == MAX_RUNS)
+            return -1;
+        run[nrun++] = (band_run){b, 1, conj ? -1 : 1, t, slot};
+    }
+    return nrun;
+}
+
+/* exp(i 2 pi r q / Q) for r < qk, q < P: the twiddles of the pruned
+ * pupil transform (angles reduced exactly: r q mod Q in integers). */
+static float complex *pupil_twiddles(const spv_geom *g)
+{
+    float complex *tw = malloc(sizeof *tw * (size_t)g->qk * (size_t)g->P);
+    for (int r = 0; tw && r < g->qk; r++)
+        for (int q = 0; q < g->P; q++) {
+            double a = (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q);
+            tw[(size_t)r * g->P + q] = (float)cos(a) + I * (float)sin(a);
+        }
+    return tw;
+}
+
+static int setup_pupil(fast_job *j, fast_pupil *pu, const spv_geom *g)
 {
     pu->g = g;
     size_t nb = (size_t)(g->nb > 0 ? g->nb : 1);
+    double complex *S = malloc(sizeof *S * nb);
     pu->S = malloc(sizeof *pu->S * nb);
-    pu->bin = malloc(sizeof *pu->bin * nb);
     pu->carrier = malloc(sizeof *pu->carrier * (size_t)g->P);
-    if (!pu->S || !pu->bin || !pu->carrier)
-        return 0;
-    spv_band_factors(g, pu->S);
-    for (int b = 0; b < g->nb; b++) {
-        long i = (g->m_lo + b) % g->M;
-        i = i < 0 ? i + g->M : i;
-        pu->bin[b] = i <= g->M / 2 ? i : -(g->M - i); /* bin 0 is never conjugated */
+    int ok = S && pu->S && pu->carrier && (pu->nrun = band_runs(g, pu->run)) >= 0;
+    if (ok) {
+        spv_band_factors(g, S);
+        for (int b = 0; b < g->nb; b++)
+            pu->S[b] = (float complex)S[b];
+        for (int q = 0; q < g->P; q++) {
+            double a = 2.0 * M_PI * g->f_c * (g->p0 + q * g->dp - g->xe);
+            pu->carrier[q] = (float)(g->dp * cos(a)) + I * (float)(g->dp * sin(a));
+        }
+        for (fast_pupil *o = j->pu; o < pu && !pu->tw; o++)
+            if (o->g->Q == g->Q && o->g->qk == g->qk && o->g->P == g->P)
+                pu->tw = o->tw;
+        if (!pu->tw)
+            pu->tw_owner = (pu->tw = pupil_twiddles(g)) != NULL;
+        ok = pu->tw != NULL;
     }
-    pu->slot0 = (g->m_lo - g->m_c) % g->Q;
-    if (pu->slot0 < 0)
-        pu->slot0 += g->Q;
-    for (int q = 0; q < g->P; q++) {
-        double p = g->p0 + q * g->dp;
-        pu->carrier[q] = g->dp * cexp(I * 2.0 * M_PI * g->f_c * (p - g->xe));
-    }
-    return 1;
+    free(S);
+    return ok;
 }
 
-/* Groups, lengths, plans and kernels; on the calling thread (FFTW's
- * planner is not thread-safe). */
+/* The convolution's plans and kernel of each view; buffers for the
+ * kernel's double-precision transform. */
+static int setup_convolutions(fast_job *j)
+{
+    fftw_complex *buf = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    fftw_complex *out = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    int ok = buf && out;
+    for (int i = 0; ok && i < j->n; i++) {
+        fast_view *v = &j->v[i];
+        v->H = fftwf_malloc(sizeof(fftwf_complex) * (size_t)v->F);
+        v->fwd = v->H ? plan_for(j, SPV_PLANF_ROWS_FORWARD, v->Fp, v->g->conv_m) : NULL;
+        v->inv = v->fwd ? plan_for(j, SPV_PLANF_BACKWARD_INPLACE, v->Fp, 1) : NULL;
+        fftw_plan row = v->inv ? plan_for(j, SPV_PLAN_FORWARD, v->Fp, 1) : NULL;
+        if ((ok = row != NULL))
+            fill_conv_kernel(v->g, v, buf, out, row);
+    }
+    fftw_free(buf);
+    fftw_free(out);
+    return ok;
+}
+
+/* Groups, lengths, plans and kernels; on the calling thread. */
 static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, int n,
                            float **imgs)
 {
@@ -231,8 +351,7 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
     j->g0 = &geoms[0];
     j->v = calloc((size_t)n, sizeof *j->v);
     j->pu = calloc((size_t)n, sizeof *j->pu);
-    j->plans = calloc((size_t)(3 * n + 1), sizeof *j->plans);
-    fftw_complex *buf = NULL;
+    j->plans = calloc((size_t)(4 * n + 1), sizeof *j->plans); /* 4 per view; r2c */
     int ok = j->v && j->pu && j->plans;
     for (int i = 0; ok && i < n; i++) {
         const spv_geom *g = &geoms[i];
@@ -245,40 +364,22 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
                 v->pupil = k;
         if (v->pupil < 0) {
             v->pupil = j->npupil++;
-            ok = setup_pupil(&j->pu[v->pupil], g);
+            ok = setup_pupil(j, &j->pu[v->pupil], g);
         }
-        v->Fp = smooth_int(g->cols - 1 + ceil((double)g->P / g->conv_m));
+        v->Fp = fold_length(g->cols - 1 + ceil((double)g->P / g->conv_m));
         v->F = g->conv_m * v->Fp;
         j->Qmax = g->Q > j->Qmax ? g->Q : j->Qmax;
         j->Fmax = v->F > j->Fmax ? v->F : j->Fmax;
         j->Fpmax = v->Fp > j->Fpmax ? v->Fp : j->Fpmax;
         j->Pmax = g->P > j->Pmax ? g->P : j->Pmax;
     }
-    size_t nbuf = (size_t)(j->Fmax > j->Qmax ? j->Fmax : j->Qmax);
-    fftw_complex *buf2 = NULL;
+    for (int i = 0; ok && i < j->npupil; i++) {
+        const spv_geom *g = j->pu[i].g;
+        ok = (j->pu[i].many = plan_for(j, SPV_PLANF_STRIDED_BACKWARD, g->ql, g->qk)) != NULL;
+    }
+    ok = ok && setup_convolutions(j);
     if (ok)
-        ok = (buf = fftw_malloc(sizeof(fftw_complex) * nbuf)) &&
-             (buf2 = fftw_malloc(sizeof(fftw_complex) * nbuf));
-    for (int i = 0; ok && i < j->npupil; i++)
-        ok = (j->pu[i].c2c = plan_for(j, 0, j->pu[i].g->Q, buf, buf2)) != NULL;
-    for (int i = 0; ok && i < n; i++) {
-        fast_view *v = &j->v[i];
-        v->H = fftw_malloc(sizeof(fftw_complex) * (size_t)v->F);
-        v->fwd = v->H ? plan_for(j, 1, v->F, buf, buf2) : NULL;
-        v->inv = v->fwd ? plan_for(j, 2, v->Fp, buf, buf) : NULL;
-        ok = v->inv && fill_conv_kernel(v->g, v, buf, buf2);
-    }
-    fftw_free(buf2);
-    if (ok) {
-        double *rin = fftw_malloc(sizeof(double) * (size_t)j->g0->M);
-        fftw_complex *rout = fftw_malloc(sizeof(fftw_complex) * (size_t)(j->g0->M / 2 + 1));
-        ok = rin && rout;
-        if (ok)
-            ok = (j->r2c = fftw_plan_dft_r2c_1d(j->g0->M, rin, rout, FFTW_ESTIMATE)) != NULL;
-        fftw_free(rin);
-        fftw_free(rout);
-    }
-    fftw_free(buf);
+        ok = (j->r2c = plan_for(j, SPV_PLAN_R2C, j->g0->M, 1)) != NULL;
     if (!ok) {
         job_free(j);
         return sp_fail(ctx, SP_ERR_NOMEM, "view: out of memory (fast path, %d views)", n);
@@ -290,87 +391,140 @@ static void work_free(fast_work *w)
 {
     fftw_free(w->tin);
     fftw_free(w->T);
-    fftw_free(w->gin);
-    fftw_free(w->gout);
-    fftw_free(w->W);
-    fftw_free(w->xin);
-    fftw_free(w->xout);
-    fftw_free(w->Y);
+    fftwf_free(w->gin);
+    fftwf_free(w->gout);
+    fftwf_free(w->W);
+    fftwf_free(w->xin);
+    fftwf_free(w->xout);
+    fftwf_free(w->Y);
 }
 
 static int work_alloc(fast_work *w, const fast_job *j)
 {
-    size_t M = (size_t)j->g0->M, ng = (size_t)j->Qmax;
+    size_t M = (size_t)j->g0->M, ng = (size_t)j->Qmax, c = sizeof(fftwf_complex);
     w->tin = fftw_malloc(sizeof(double) * M);
     w->T = fftw_malloc(sizeof(fftw_complex) * (M / 2 + 1));
-    w->gin = fftw_malloc(sizeof(fftw_complex) * ng);
-    w->gout = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Qmax);
-    w->W = fftw_malloc(sizeof(fftw_complex) * (size_t)j->npupil * j->Pmax);
-    w->xin = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->xout = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->Y = fftw_malloc(sizeof(fftw_complex) * (size_t)j->Fpmax);
+    w->gin = fftwf_malloc(c * ng);
+    w->gout = fftwf_malloc(c * ng);
+    w->W = fftwf_malloc(c * (size_t)j->npupil * (size_t)j->Pmax);
+    w->xin = fftwf_malloc(c * (size_t)j->Fmax);
+    w->xout = fftwf_malloc(c * (size_t)j->Fmax);
+    w->Y = fftwf_malloc(c * (size_t)j->Fpmax);
     if (!(w->tin && w->T && w->gin && w->gout && w->W && w->xin && w->xout && w->Y))
         return 0;
     memset(w->tin, 0, sizeof(double) * M);
-    memset(w->gin, 0, sizeof(fftw_complex) * ng);
-    memset(w->xin, 0, sizeof(fftw_complex) * (size_t)j->Fmax);
-    w->xlen = 0;
+    memset(w->gin, 0, c * ng);
+    memset(w->xin, 0, c * (size_t)j->Fmax);
+    w->xm = w->xfp = w->xp = 0;
     return 1;
 }
 
-/* The pupil field of group pu for the line whose spectrum is w->T, times
- * the carrier and dp: W_q of the convolution.  The band goes into nb slots
- * of gin from slot0 on (modulo Q) and is cleared again after the FFT. */
-static void pupil_field(const fast_pupil *pu, fast_work *w, fftw_complex *gin,
-                        fftw_complex *W)
+/* The band of group pu times its factors S into its slots of gin (the
+ * double spectrum rounded to float here); zeros instead when clear. */
+static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftwf_complex *gin,
+                            int clear)
 {
-    const spv_geom *g = pu->g;
-    long slot = pu->slot0;
-    for (int b = 0; b < g->nb; b++) {
-        long i = pu->bin[b];
-        double complex t = i >= 0 ? w->T[i] : conj(w->T[-i]);
-        gin[slot] = cmul(t, pu->S[b]);
-        if (++slot == g->Q)
-            slot = 0;
+    for (int k = 0; k < pu->nrun; k++) {
+        const band_run *r = &pu->run[k];
+        const float *restrict s = (const float *)(pu->S + r->b0);
+        float *restrict out = (float *)(gin + r->slot0);
+        const double *restrict t = (const double *)(T + r->t0);
+        if (clear) {
+            memset(out, 0, sizeof(float) * 2 * (size_t)r->n);
+        } else if (r->dir > 0) {
+#pragma omp simd
+            for (int i = 0; i < r->n; i++) {
+                float tr = (float)t[2 * i], ti = (float)t[2 * i + 1];
+                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
+                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
+            }
+        } else { /* the mirrored half, conjugated */
+            for (int i = 0; i < r->n; i++) {
+                float tr = (float)t[-2 * i], ti = -(float)t[-2 * i + 1];
+                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
+                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
+            }
+        }
     }
-    fftw_execute_dft(pu->c2c, gin, w->gout);
-    slot = pu->slot0;
-    for (int b = 0; b < g->nb; b++) {
-        gin[slot] = 0;
-        if (++slot == g->Q)
-            slot = 0;
-    }
-    for (int q = 0; q < g->P; q++)
-        W[q] = cmul(w->gout[q], pu->carrier[q]);
 }
 
-/* One view of one line: convolution, fold, inverse, |.|^2 into row j. */
-static void view_row(const fast_view *v, fast_work *w, const fftw_complex *W, int j)
+/* W += tw_r Y_r over the pupil samples q (Y_r periodic with period ql). */
+static void add_twiddled(const float *tw, const float *y, int ql, int P, float *W)
+{
+    for (int q0 = 0; q0 < P; q0 += ql) {
+        int n = P - q0 < ql ? P - q0 : ql;
+        const float *a = tw + 2 * q0;
+        float *o = W + 2 * q0;
+#pragma omp simd
+        for (int q = 0; q < n; q++) {
+            float yr = y[2 * q], yi = y[2 * q + 1], ar = a[2 * q], ai = a[2 * q + 1];
+            o[2 * q] += yr * ar - yi * ai;
+            o[2 * q + 1] += yr * ai + yi * ar;
+        }
+    }
+}
+
+/* The pupil field of group pu for the line whose spectrum is w->T, times
+ * the carrier and dp: W_q of the convolution.  Only the P pupil samples of
+ * the length-Q inverse DFT are needed: with Q = qk ql and the input index
+ * n = qk n1 + r,
+ *     G_q = sum_{r < qk} e^{i 2 pi r q / Q} Y_r[q mod ql],
+ *     Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql}
+ * (decimation in time, Cooley-Tukey's first step, with the second step's
+ * qk-point DFTs evaluated only at the P outputs used). */
+static void pupil_field(const fast_pupil *pu, fast_work *w, fftwf_complex *gin,
+                        fftwf_complex *W)
+{
+    const spv_geom *g = pu->g;
+    band_into_slots(pu, w->T, gin, 0);
+    fftwf_execute_dft(pu->many, gin, w->gout);
+    band_into_slots(pu, NULL, gin, 1);
+    float *acc = (float *)W;
+    memset(acc, 0, sizeof(float) * 2 * (size_t)g->P);
+    for (int r = 0; r < g->qk; r++)
+        add_twiddled((const float *)(pu->tw + (size_t)r * g->P),
+                     (const float *)(w->gout + (size_t)r * g->ql), g->ql, g->P, acc);
+    for (int q = 0; q < g->P; q++)
+        W[q] = cmulf(W[q], pu->carrier[q]);
+}
+
+/* One view of one line: the m transforms of W's polyphase components,
+ * the kernel's products summed over r, inverse, |.|^2 into row j. */
+static void view_row(const fast_view *v, fast_work *w, const fftwf_complex *W, int j)
 {
     const spv_geom *g = v->g;
-    memcpy(w->xin, W, sizeof(fftw_complex) * (size_t)g->P);
-    if (w->xlen > g->P)
-        memset(w->xin + g->P, 0, sizeof(fftw_complex) * (size_t)(w->xlen - g->P));
-    w->xlen = g->P;
-    fftw_execute_dft(v->fwd, w->xin, w->xout);
-    /* fold: Y_k = sum_l X_{k + l F'} H_{k + l F'}, contiguous inner loops */
-    const double *x = (const double *)w->xout, *h = (const double *)v->H;
-    double *y = (double *)w->Y;
-    memset(y, 0, sizeof(double) * 2 * (size_t)v->Fp);
+    int m = g->conv_m;
+    if (w->xm != m || w->xfp != v->Fp || w->xp != g->P) { /* another layout */
+        memset(w->xin, 0, sizeof(fftwf_complex) * (size_t)(w->xm * w->xfp));
+        w->xm = m;
+        w->xfp = v->Fp;
+        w->xp = g->P;
+    }
+    for (int r = 0; r < m; r++) { /* row r: W_r[q1] = W[m q1 + r] */
+        fftwf_complex *row = w->xin + (size_t)r * v->Fp;
+        for (int q1 = 0; m * q1 + r < g->P; q1++)
+            row[q1] = W[m * q1 + r];
+    }
+    fftwf_execute_dft(v->fwd, w->xin, w->xout);
+    /* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase
+     * component of W (stride m): contiguous inner loops */
+    const float *x = (const float *)w->xout, *h = (const float *)v->H;
+    float *y = (float *)w->Y;
+    memset(y, 0, sizeof(float) * 2 * (size_t)v->Fp);
     for (int l = 0; l < g->conv_m; l++) {
-        const double *xl = x + 2 * (size_t)l * v->Fp, *hl = h + 2 * (size_t)l * v->Fp;
+        const float *xl = x + 2 * (size_t)l * v->Fp, *hl = h + 2 * (size_t)l * v->Fp;
 #pragma omp simd
         for (int k = 0; k < v->Fp; k++) {
-            double xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
+            float xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
             y[2 * k] += xr * hr - xi * hi;
             y[2 * k + 1] += xr * hi + xi * hr;
         }
     }
-    fftw_execute_dft(v->inv, w->Y, w->Y);
+    fftwf_execute_dft(v->inv, w->Y, w->Y);
     float *row = v->img + (size_t)j * g->cols;
     for (int c = 0; c < g->cols; c++) {
-        double re = creal(w->Y[c]), im = cimag(w->Y[c]);
-        row[c] = (float)(re * re + im * im);
+        float re = crealf(w->Y[c]), im = cimagf(w->Y[c]);
+        row[c] = re * re + im * im;
     }
 }
 
@@ -385,7 +539,6 @@ static void line_views(const fast_job *j, fast_work *w, const float *line, int r
     for (int i = 0; i < j->n; i++)
         view_row(&j->v[i], w, w->W + (size_t)j->v[i].pupil * j->Pmax, row);
 }
-
 sp_status spv_render_fast(sp_context *ctx, const float *frame, const spv_geom *geoms, int n,
                           float **imgs)
 {
