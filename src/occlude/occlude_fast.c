@@ -47,17 +47,23 @@
  *      representative vertices, shrunk by B and a rounding margin, lies in
  *      U(P) for every P of the group (aggregate()).
  *
- * Query, per group of up to 32 points within 0.5 mm (consecutive in Morton
- * order, at most 8 own polygons): a depth-first walk from the root, nearer
+ * Query, per group of up to 64 points within 0.5 mm (consecutive in Morton
+ * order, at most 16 own polygons): a depth-first walk from the root, nearer
  * boxes first, keeps a list C of intervals certain for every point of the
  * group (the points' common input gaps, then the aggregates of fact 2) and
  * a list of candidate masks.  A node is skipped when it lies wholly behind
  * every point, when its bound misses the group's window, or when its bound
  * lies inside C; a chain node wholly in front of the group that holds none
- * of the group's own masks adds its aggregate to C; a leaf that survives is
- * a candidate.  Then each point starts from C plus its own input gaps and
- * inserts the exact sp_mask_shadow of every candidate that is not its own:
- * the all-pairs loop restricted to the masks that can change the answer.
+ * of the group's own masks adds its aggregate to C (none below one that
+ * did); a leaf that survives is a candidate.  The candidates, sorted by
+ * position, form runs of consecutive chain masks (make_runs), cut into
+ * pieces that are case 2 of sp_mask_shadow for every point of the group and
+ * the rest (prepare_runs).  Then each point starts from C plus its own input
+ * gaps and adds, per fast piece, [min, max] of the projections of its
+ * vertices (the union of its masks' shadows, which abut at the shared ends,
+ * with the very values sp_mask_shadow computes), and the exact
+ * sp_mask_shadow of every other candidate that is not its own: the
+ * all-pairs loop restricted to the masks that can change the answer.
  * The window of a point is the hull of its input regions within its span
  * (the span when it has none), widened by 2 merge_tol: outside the hull the
  * hologram is occluded for it already (its input gaps), beyond the span it
@@ -67,8 +73,8 @@
  * Cost per scanplane: O(M log M) to build; per group O(k log M) nodes
  * where k is the number of places where the occluders' union has an edge
  * (silhouettes, the group's own neighbourhood); per point O(c) exact
- * shadows, c the group's candidates (typically 0-20, against the M masks of
- * the all-pairs loop).  Fully hidden groups stop as soon as C covers their
+ * projections, c the group's candidates (typically 10-40, against the M
+ * masks of the all-pairs loop), but one merge per run.  Fully hidden groups stop as soon as C covers their
  * spans, so the back halves of closed objects cost O(log M) per group.  The
  * worst case (every point behind a comb of M gaps) is the output size,
  * O(N M).  Memory: the tree (about 170 bytes per mask), 40 bytes per point
@@ -197,6 +203,28 @@ static int grow_ints(int **p, int *cap, int n)
 }
 
 #define proj occ_project
+
+/* The projection loop of the fast runs at the machine's vector width
+ * (chosen at run time).  Division and the other operations are IEEE-exact
+ * at every width and nothing here can be contracted into an FMA (a
+ * division stands between the product and the sum; C11 mode compiles with
+ * -ffp-contract=off anyway), so every clone gives the bits of
+ * occ_project. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
+#define OCC_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define OCC_CLONES
+#endif
+
+/* pj[k] = occ_project(px, pz, vx[k], vz[k]) for k < n, by the same
+ * operations in the same order. */
+OCC_CLONES static void project_all(double px, double pz, const double *restrict vx,
+                                   const double *restrict vz, double *restrict pj, int n)
+{
+    double npz = -pz;
+    for (int k = 0; k < n; k++)
+        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
+}
 
 /* fmin / fmax without the library call (no NaN reaches them). */
 static inline double dmin(double a, double b) { return a < b ? a : b; }
@@ -1047,10 +1075,8 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
     }
     size_t tests = 0;
     int nwild = t->nmask - t->ntree; /* wild: tested for all */
-    double px = p->px, pz = p->pz, npz = -pz, *pj = w->pj;
-    const double *vx = w->vx, *vz = w->vz;
-    for (int k = 0; k < w->nv; k++) /* the same operations as occ_project */
-        pj[k] = px + (vx[k] - px) * npz / (vz[k] - pz);
+    const double *pj = w->pj;
+    project_all(p->px, p->pz, w->vx, w->vz, w->pj, w->nv);
     for (int q = 0; q < w->nrun + 1 && !hidden; q++) {
         int pos = q < w->nrun ? w->run[q].pos : t->ntree;
         int cnt = q < w->nrun ? w->run[q].cnt : nwild;
