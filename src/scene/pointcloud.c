@@ -626,6 +626,8 @@ static sp_status ply_skip_element(sp_context *ctx, const char *path, const ply_e
                                   const ply_header *h, bin_reader *br, txt_reader *tr)
 {
     double x;
+    if (el->nprops == 0)
+        return SP_OK; /* records of no bytes: a huge count must not loop (fuzz_mesh) */
     for (long i = 0; i < el->count; i++)
         for (int k = 0; k < el->nprops; k++) {
             const ply_prop *pr = &el->props[k];
