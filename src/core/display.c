@@ -14,6 +14,7 @@
  * geometry with the seed's fringe rule (both sidebands, reference at 0
  * degrees: the twin overlaps the image), i.e. what the seed computed.
  */
+#include "core/nyquist.h"
 #include "core/suggest.h"
 #include "core/yaml.h"
 
@@ -468,14 +469,27 @@ static double x_at_sine(double x0, double z0, double s)
     return x0 + fabs(z0) * s / sqrt(1.0 - s * s);
 }
 
+sp_nyquist_band sp_nyquist_band_of(const sp_display *d)
+{
+    sp_nyquist_band b;
+    nyquist_band(d, &b.s_lo, &b.s_hi);
+    b.ok = b.s_hi > b.s_lo;
+    return b;
+}
+
+int sp_nyquist_interval_in(const sp_nyquist_band *b, double x0, double z0, double *x_lo,
+                           double *x_hi)
+{
+    if (!b->ok)
+        return 0;
+    *x_lo = x_at_sine(x0, z0, b->s_lo);
+    *x_hi = x_at_sine(x0, z0, b->s_hi);
+    return 1;
+}
+
 int sp_nyquist_interval(const sp_display *d, double x0, double z0,
                         double *x_lo, double *x_hi)
 {
-    double s_lo, s_hi;
-    nyquist_band(d, &s_lo, &s_hi);
-    if (!(s_hi > s_lo))
-        return 0;
-    *x_lo = x_at_sine(x0, z0, s_lo);
-    *x_hi = x_at_sine(x0, z0, s_hi);
-    return 1;
+    sp_nyquist_band b = sp_nyquist_band_of(d);
+    return sp_nyquist_interval_in(&b, x0, z0, x_lo, x_hi);
 }

@@ -7,6 +7,7 @@
  * and pointers into the arena stay valid while the line grows.
  */
 #include "scanplane.h"
+#include "core/nyquist.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -165,21 +166,29 @@ size_t sp_pointset_count(const sp_pointset *ps)
  * t and the intersection over t in [0, 1] is the intersection of the two
  * ends' intervals (docs/facet.md).
  */
-int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
-                     double *x_hi)
+int sp_emitter_range_in(const sp_nyquist_band *band, double h0, double h1,
+                        const sp_emitter *e, double *x_lo, double *x_hi)
 {
-    double a, b, h0, h1;
-    if (!(e->z < 0) || !sp_nyquist_interval(d, e->x, e->z, &a, &b))
+    double a, b;
+    if (!(e->z < 0) || !sp_nyquist_interval_in(band, e->x, e->z, &a, &b))
         return 0;
     if (e->kind == SP_EMIT_FACET) {
         double a2, b2;
-        if (!(e->z2 < 0) || !sp_nyquist_interval(d, e->x2, e->z2, &a2, &b2))
+        if (!(e->z2 < 0) || !sp_nyquist_interval_in(band, e->x2, e->z2, &a2, &b2))
             return 0;
         a = a2 > a ? a2 : a;
         b = b2 < b ? b2 : b;
     }
-    sp_display_extent(d, &h0, &h1);
     *x_lo = a > h0 ? a : h0;
     *x_hi = b < h1 ? b : h1;
     return *x_hi > *x_lo;
+}
+
+int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
+                     double *x_hi)
+{
+    sp_nyquist_band band = sp_nyquist_band_of(d);
+    double h0, h1;
+    sp_display_extent(d, &h0, &h1);
+    return sp_emitter_range_in(&band, h0, h1, e, x_lo, x_hi);
 }

@@ -88,6 +88,7 @@
  * "Hierarchical Z-buffer visibility", SIGGRAPH 1993 (conservative
  * hierarchical culling against an occlusion structure).
  */
+#include "core/nyquist.h"
 #include "occlude/occlude_internal.h"
 #include "occlude/occlude_tree.h"
 
@@ -102,6 +103,13 @@
 #define GROUP_MAX 64
 #endif
 enum { GROUP_POLYS = 16 };
+/* A node of at most EMIT_K masks that the walk cannot skip hands all its
+ * masks to the points as candidates instead of being walked further: near
+ * the leaves a node costs the walk more than a few more candidate masks
+ * cost the points (per point a case-2 mask is one projection). */
+#ifndef EMIT_K
+#define EMIT_K 8
+#endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
 #ifndef GROUP_SIZE_MM
 #define GROUP_SIZE_MM 0.5
@@ -141,10 +149,11 @@ typedef struct line_ws {
     int ngrp, nkeys, cap_grp;
 } line_ws;
 
-/* A candidate mask (position in tree.mask) and its bound for the group. */
+/* Candidate masks (one node's, consecutive in tree.mask) and their bound
+ * for the group. */
 typedef struct occ_cand {
     double s0, s1;
-    int pos;
+    int pos, cnt; /* masks tree.mask[pos .. pos+cnt-1] (one node's) */
 } occ_cand;
 
 /* A run of candidates: mask[pos .. pos+cnt-1], consecutive masks of one
@@ -166,6 +175,8 @@ typedef struct thread_ws {
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
+    unsigned long long *bits; /* sort_positions' bitmap */
+    int cap_bits;
     sp_extent_list ug, occ, vis, tmp, gaps, common;
     sp_extent *rb; /* regions of this thread's points, this line */
     size_t rn, rcap;
@@ -175,7 +186,7 @@ typedef struct thread_ws {
 /* The group seen by the walk. */
 typedef struct grp_ctx {
     double gx0, gz0, gx1, gz1; /* bounding box of the points' sources */
-    double rv[4][2];           /* a rectangle along the group holding
+    double rx[4], rz[4];       /* a rectangle along the group holding
                                   them (padded), for tight leaf bounds  */
     double rz1;                /* its greatest z                       */
     double w0, w1;             /* window on the hologram line         */
@@ -299,18 +310,20 @@ static sp_status prepare_points(const sp_display *d, const sp_line *pts,
 {
     if (line_reserve(L, pts->count))
         return SP_ERR_NOMEM;
-    double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL, h0, h1;
+    sp_display_extent(d, &h0, &h1);
+    sp_nyquist_band band = sp_nyquist_band_of(d); /* sp_emitter_range's, once */
     L->nkeys = 0;
     for (int i = 0; i < pts->count; i++) {
         const sp_emitter *e = &pts->pts[i];
         occ_pt *p = &L->pt[i];
         L->res[i] = (occ_res){-1, 0, 0};
-        if (!sp_emitter_range(d, e, &p->lo, &p->hi) || e->nregions == 0) {
+        if (!sp_emitter_range_in(&band, h0, h1, e, &p->lo, &p->hi) || e->nregions == 0) {
             c->dropped++; /* nregions 0: visible nowhere before occlusion */
             continue;
         }
         if (!o->range_only)
-            sp_display_extent(d, &p->lo, &p->hi);
+            p->lo = h0, p->hi = h1;
         p->a = p->lo, p->b = p->hi;
         for (int r = 0; r < e->nregions; r++) { /* the hull of the input regions */
             p->a = r ? dmin(p->a, e->regions[r].start) : e->regions[r].start;
@@ -458,14 +471,18 @@ static void group_rectangle(const line_ws *L, const occ_grp *g, grp_ctx *gc)
     gc->rz1 = -HUGE_VAL;
     for (int k = 0; k < 4; k++) {
         double u = us[k & 1], v = vs[k >> 1];
-        gc->rv[k][0] = pa->px + u * ux - v * uz;
-        gc->rv[k][1] = pa->pz + u * uz + v * ux;
-        gc->rz1 = dmax(gc->rz1, gc->rv[k][1]);
+        gc->rx[k] = pa->px + u * ux - v * uz;
+        gc->rz[k] = pa->pz + u * uz + v * ux;
+        gc->rz1 = dmax(gc->rz1, gc->rz[k]);
     }
 }
 
 /* Box, window, own masks and common input gaps of group g; w->ug gets the
- * common gaps (certain for every point of the group). */
+ * common gaps (certain for every point of the group), but only when some
+ * point has several input regions: the gaps common to points of one
+ * region each lie outside the group's window but for 2 merge_tol, and
+ * every point inserts its own gaps anyway (eval_point), so there they
+ * would only cost. */
 static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp *g,
                              double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
                              grp_ctx *gc)
@@ -475,7 +492,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
     gc->gx1 = gc->gz1 = -HUGE_VAL;
     gc->tol = tol;
     gc->eps = o->geom_eps_mm;
-    int all_regions = 1, polys[GROUP_POLYS], np = 0;
+    int all_regions = 1, several = 0, polys[GROUP_POLYS], np = 0;
     for (int k = 0; k < g->count; k++) {
         int i = L->keys[g->first + k].i;
         const occ_pt *p = &L->pt[i];
@@ -484,6 +501,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
         gc->gz0 = dmin(gc->gz0, p->pz), gc->gz1 = dmax(gc->gz1, p->pz);
         lo = dmin(lo, p->a), hi = dmax(hi, p->b);
         all_regions &= e->nregions >= 0;
+        several |= e->nregions > 1;
         for (int s = 0; s < 2; s++) /* distinct: at most GROUP_POLYS */
             add_poly(polys, &np, e->polygon[s]);
     }
@@ -503,7 +521,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
     gc->own = w->own;
     gc->nown = w->nown;
     sp_extents_clear(&w->ug);
-    if (!all_regions)
+    if (!all_regions || !several)
         return SP_OK;
     for (int k = 0; k < g->count; k++) { /* the gaps common to all points */
         const sp_emitter *e = &pts->pts[L->keys[g->first + k].i];
@@ -537,13 +555,15 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
  * point -- so over two convex sets its extremes are at their vertices). */
 static void leaf_bound(const sp_mask *m, const grp_ctx *g, double *lo, double *hi)
 {
-    double a = HUGE_VAL, b = -HUGE_VAL;
+    double p0[4], p1[4]; /* independent lanes: the compiler vectorises them */
     for (int k = 0; k < 4; k++) {
-        double p0 = proj(g->rv[k][0], g->rv[k][1], m->x0, m->z0);
-        double p1 = proj(g->rv[k][0], g->rv[k][1], m->x1, m->z1);
-        a = dmin(a, dmin(p0, p1));
-        b = dmax(b, dmax(p0, p1));
+        p0[k] = proj(g->rx[k], g->rz[k], m->x0, m->z0);
+        p1[k] = proj(g->rx[k], g->rz[k], m->x1, m->z1);
     }
+    double a = dmin(dmin(p0[0], p0[1]), dmin(p0[2], p0[3]));
+    double b = dmax(dmax(p0[0], p0[1]), dmax(p0[2], p0[3]));
+    a = dmin(a, dmin(dmin(p1[0], p1[1]), dmin(p1[2], p1[3])));
+    b = dmax(b, dmax(dmax(p1[0], p1[1]), dmax(p1[2], p1[3])));
     *lo = a - pad(a);
     *hi = b + pad(b);
 }
@@ -646,12 +666,37 @@ static int grow_cands(thread_ws *w, int n)
     return 0;
 }
 
-/* w->cand (positions, any order) sorted and cut into w->run: maximal runs
- * of consecutive positions linked in one chain (tree.link). */
+/* Sorts the distinct positions c[0..n-1] (< ntree) ascending through a
+ * bitmap of the tree's positions: O(ntree/64 + n), where an insertion sort
+ * of a group's few dozen candidates costs more. */
+static sp_status sort_positions(int *c, int n, int ntree, thread_ws *w)
+{
+    int nw = (ntree + 63) / 64;
+    if (nw > w->cap_bits) {
+        int cap = w->cap_bits ? w->cap_bits : 16;
+        while (cap < nw)
+            cap *= 2;
+        if (!OCC_GROW(w->bits, cap))
+            return SP_ERR_NOMEM;
+        w->cap_bits = cap;
+    }
+    memset(w->bits, 0, (size_t)nw * sizeof *w->bits);
+    for (int k = 0; k < n; k++)
+        w->bits[c[k] >> 6] |= 1ULL << (c[k] & 63);
+    int m = 0;
+    for (int q = 0; q < nw; q++)
+        for (unsigned long long b = w->bits[q]; b; b &= b - 1)
+            c[m++] = 64 * q + __builtin_ctzll(b);
+    return SP_OK;
+}
+
+/* w->cand (distinct positions, any order) sorted and cut into w->run:
+ * maximal runs of consecutive positions linked in one chain (tree.link). */
 static sp_status make_runs(const occ_tree *t, thread_ws *w)
 {
     int n = w->ncand, *c = w->cand;
-    sort_ints(c, n);
+    if (n > 16 ? sort_positions(c, n, t->ntree, w) : (sort_ints(c, n), 0))
+        return SP_ERR_NOMEM;
     if (n > w->cap_run) {
         int cap = w->cap_run ? w->cap_run : 64;
         while (cap < n)
@@ -698,7 +743,7 @@ static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
     double cmin = HUGE_VAL, scale = 0;
     int pos = 0, neg = 0;
     for (int k = 0; k < 4; k++) {
-        double px = g->rv[k][0], pz = g->rv[k][1];
+        double px = g->rx[k], pz = g->rz[k];
         double c = (bx - ax) * (pz - az) - (bz - az) * (px - ax);
         pos += c > 0, neg += c < 0;
         cmin = dmin(cmin, fabs(c));
@@ -814,7 +859,9 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         /* below a node whose aggregate is in C, aggregates rarely add to it:
          * skipped (C only ever gets intervals certain for the group, so
          * this changes the work, never the result) */
-        if (!agg && n->chain && n->z0 > g->gz1 && !holds_own(n, g) &&
+        int small = n->hi - n->lo <= EMIT_K; /* no aggregate: over a group
+                                               they are mostly empty */
+        if (!agg && !small && n->chain && n->z0 > g->gz1 && !holds_own(n, g) &&
             aggregate(n, g, &c0, &c1)) {
             if (sp_extents_insert(&w->ug, c0, c1, g->tol))
                 return SP_ERR_NOMEM;
@@ -822,10 +869,10 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
                 continue;
             agg = 1;
         }
-        if (n->child[0] < 0) {
+        if (small) {
             if (grow_cands(w, w->ncand + 1))
                 return SP_ERR_NOMEM;
-            w->cb[w->ncand++] = (occ_cand){s0, s1, n->lo};
+            w->cb[w->ncand++] = (occ_cand){s0, s1, n->lo, n->hi - n->lo};
             continue;
         }
         if (grow_ints(&w->stack, &w->cap_stack, sp + 2))
@@ -841,11 +888,16 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     for (int q = 0; q < w->ncand; q++)
         if (!occ_contains(&w->ug, w->cb[q].s0, w->cb[q].s1))
             w->cb[k++] = w->cb[q];
-    if (grow_ints(&w->cand, &w->cap_cand, k))
-        return SP_ERR_NOMEM;
+    int n = 0;
     for (int q = 0; q < k; q++)
-        w->cand[q] = w->cb[q].pos;
-    w->ncand = k;
+        n += w->cb[q].cnt;
+    if (grow_ints(&w->cand, &w->cap_cand, n))
+        return SP_ERR_NOMEM;
+    n = 0;
+    for (int q = 0; q < k; q++)
+        for (int i = 0; i < w->cb[q].cnt; i++)
+            w->cand[n++] = w->cb[q].pos + i;
+    w->ncand = n;
     sp_status st = make_runs(t, w);
     return st ? st : prepare_runs(t, g, w);
 }
@@ -1245,6 +1297,7 @@ static void thread_ws_free(thread_ws *w)
     free(w->cb);
     free(w->sh);
     free(w->own);
+    free(w->bits);
     free(w->rb);
     sp_extents_free(&w->ug);
     sp_extents_free(&w->occ);
@@ -1259,7 +1312,7 @@ static size_t thread_ws_bytes(const thread_ws *w)
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
                (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
-               3 * (size_t)w->cap_v * sizeof(double) +
+               3 * (size_t)w->cap_v * sizeof(double) + (size_t)w->cap_bits * 8 +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)

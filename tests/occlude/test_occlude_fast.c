@@ -581,6 +581,52 @@ TEST(fields_and_knots_kept)
     check_fields_kept(2, "within a line");
 }
 
+/* Finely tessellated overlapping objects (hundreds of masks per scanplane,
+ * many per mm of contour): the walk hands whole small nodes to the points
+ * as candidate blocks (EMIT_K in occlude_fast.c), which then hold the
+ * points' own masks, chain ends and masks that are not case 2 for every
+ * point.  Some lines are cut to one point or none.  Fast == all-pairs. */
+TEST(fine_meshes_candidate_blocks)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_display d;
+    occ_display(&d, 16, 1.0);
+    sp_mesh m[4];
+    CHECK(sp_mesh_sphere(&ctx, 5, 240, 24, &m[0]) == SP_OK);
+    CHECK(sp_mesh_sphere(&ctx, 4, 200, 24, &m[1]) == SP_OK);
+    CHECK(sp_mesh_torus(&ctx, 5, 1.2, 220, 12, &m[2]) == SP_OK);
+    CHECK(sp_mesh_plate(&ctx, 28, 20, &m[3]) == SP_OK);
+    xform(&m[0], 0.1, 0.3, (sp_vec3){-3, 0.5, -30});
+    xform(&m[1], 0.2, 0.7, (sp_vec3){1.5, -0.5, -36}); /* overlaps the first in depth */
+    xform(&m[2], 1.2, 0.4, (sp_vec3){4, 0.3, -44});
+    xform(&m[3], 0, -0.3, (sp_vec3){0, 0, -58});
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    sp_maskset ms;
+    sp_pointset pts, out;
+    unsigned long long s = 9090;
+    CHECK(sp_slice_masks(&ctx, &d, m, 4, &o, &ms) == SP_OK);
+    size_t nm = 0;
+    for (int j = 0; j < ms.nlines; j++)
+        nm += (size_t)ms.lines[j].count;
+    CHECK(nm > 250 * 16); /* hundreds of masks per scanplane */
+    dense_points(&ctx, &d, m, 4, &ms, 25, 8, &s, &pts);
+    for (int j = 0; j < pts.nlines; j++) /* a single point, or none */
+        if (j % 5 == 1 && pts.lines[j].count > 1)
+            pts.lines[j].count = 1;
+        else if (j % 5 == 3)
+            pts.lines[j].count = 0;
+    fast_equals_all_pairs(&d, &pts, &ms, 0, "fine meshes", &out);
+    sp_pointset_free(&out);
+    fast_equals_all_pairs(&d, &pts, &ms, 1, "fine meshes", &out);
+    sp_pointset_free(&out);
+    sp_pointset_free(&pts);
+    sp_maskset_free(&ms);
+    for (int i = 0; i < 4; i++)
+        sp_mesh_free(&m[i]);
+}
+
 int main(void)
 {
     RUN(fields_and_knots_kept);
@@ -591,5 +637,6 @@ int main(void)
     RUN(random_scenes_fast_equals_all_pairs);
     RUN(unusual_tolerances);
     RUN(few_lines_parallel_within_line);
+    RUN(fine_meshes_candidate_blocks);
     return sp_test_summary();
 }
