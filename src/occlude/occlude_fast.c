@@ -161,6 +161,8 @@ typedef struct occ_cand {
 typedef struct occ_run {
     int pos, cnt;
     int v0; /* fast runs (prepare_runs): vertices w->vx/vz[v0 .. v0+cnt]; else -1 */
+    int whole; /* not fast: 1 when worth trying as one run (run_shadow): at
+                  least two masks, none of the group's own */
 } occ_run;
 
 /* Per thread: reusable scratch. */
@@ -240,6 +242,22 @@ OCC_CLONES static void project_all(double px, double pz, const double *restrict 
 /* fmin / fmax without the library call (no NaN reaches them). */
 static inline double dmin(double a, double b) { return a < b ? a : b; }
 static inline double dmax(double a, double b) { return a > b ? a : b; }
+
+/* [*lo, *hi] = [min, max] of v[0..n-1] (n >= 1), in four independent
+ * chains: a fast run's vertices are many, and one chain of dependent
+ * comparisons would wait on each. */
+static void min_max(const double *v, int n, double *lo, double *hi)
+{
+    double a[4] = {v[0], v[0], v[0], v[0]}, b[4] = {v[0], v[0], v[0], v[0]};
+    int k = 1;
+    for (; k + 4 <= n; k += 4)
+        for (int r = 0; r < 4; r++)
+            a[r] = dmin(a[r], v[k + r]), b[r] = dmax(b[r], v[k + r]);
+    for (; k < n; k++)
+        a[0] = dmin(a[0], v[k]), b[0] = dmax(b[0], v[k]);
+    *lo = dmin(dmin(a[0], a[1]), dmin(a[2], a[3]));
+    *hi = dmax(dmax(b[0], b[1]), dmax(b[2], b[3]));
+}
 
 /* Outward margin for bounds computed at other points than the masks' own
  * ends (float evaluation of proj is monotone only to a few ulps). */
@@ -710,7 +728,7 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i, -1};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1, 1};
         i = k;
     }
     return SP_OK;
@@ -740,16 +758,18 @@ static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
     double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
     if (!(az > g->rz1 && bz > g->rz1 && az <= 0 && bz <= 0 && len > g->eps))
         return 0;
-    double cmin = HUGE_VAL, scale = 0;
-    int pos = 0, neg = 0;
+    double c[4], sc[4]; /* independent lanes: the compiler vectorises them */
     for (int k = 0; k < 4; k++) {
-        double px = g->rx[k], pz = g->rz[k];
-        double c = (bx - ax) * (pz - az) - (bz - az) * (px - ax);
-        pos += c > 0, neg += c < 0;
-        cmin = dmin(cmin, fabs(c));
-        scale = dmax(scale, fabs(bx - ax) * fabs(pz - az) + fabs(bz - az) * fabs(px - ax));
+        double dz = g->rz[k] - az, dx = g->rx[k] - ax;
+        c[k] = (bx - ax) * dz - (bz - az) * dx;
+        sc[k] = fabs(bx - ax) * fabs(dz) + fabs(bz - az) * fabs(dx);
     }
-    return (pos == 4 || neg == 4) && cmin > 2 * g->eps * len + 1e-12 * scale;
+    double cmin = dmin(dmin(c[0], c[1]), dmin(c[2], c[3]));
+    double cmax = dmax(dmax(c[0], c[1]), dmax(c[2], c[3]));
+    double scale = dmax(dmax(sc[0], sc[1]), dmax(sc[2], sc[3]));
+    /* one sign at all four corners, and away from zero by the margin */
+    double near = cmin > 0 ? cmin : cmax < 0 ? -cmax : 0;
+    return near > 2 * g->eps * len + 1e-12 * scale;
 }
 
 /* Lists the vertices of run r (consecutive chain masks) in chain order at
@@ -817,7 +837,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             next = -1;
             while (k < r->pos + r->cnt && (next = mask_fast(t, g, k, own)) == fast)
                 k++;
-            occ_run piece = {i, k - i, -1};
+            occ_run piece = {i, k - i, -1, k - i > 1 && !(own && holds_own_range(g, i, k))};
             if (fast)
                 run_vertices(t, &piece, w);
             w->run2[n++] = piece;
@@ -1134,17 +1154,16 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         int cnt = q < w->nrun ? w->run[q].cnt : nwild;
         tests += (size_t)cnt;
         if (q < w->nrun && w->run[q].v0 >= 0) { /* case 2 for the whole group */
-            const double *v = pj + w->run[q].v0;
-            double lo = v[0], hi = v[0];
-            for (int k = 1; k <= cnt; k++)
-                lo = dmin(lo, v[k]), hi = dmax(hi, v[k]);
+            double lo, hi;
+            min_max(pj + w->run[q].v0, cnt + 1, &lo, &hi);
             s0 = lo < h0 ? h0 : lo;
             s1 = hi > h1 ? h1 : hi;
             if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
                 return SP_ERR_NOMEM;
             continue;
         }
-        if (q < w->nrun && run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
+        if (q < w->nrun && w->run[q].whole &&
+            run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
             if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
                 return SP_ERR_NOMEM;
             continue;
@@ -1268,17 +1287,30 @@ static sp_status write_line(const sp_line *pts, const line_ws *L, const thread_w
             st = SP_ERR_NOMEM;
     }
     sp_line *l = &out->lines[j];
-    for (int i = 0; i < pts->count && !st; i++) {
-        const occ_res *r = &L->res[i];
-        if (r->cnt <= 0)
+    for (int i = 0; i < pts->count && !st;) {
+        if (L->res[i].cnt <= 0) {
+            i++;
             continue;
-        sp_emitter v = pts->pts[i];
-        v.nregions = r->cnt;
-        v.regions = block[r->buf - b0] + r->off;
-        if (v.amp.kind != SP_AMP_KNOTS)
-            l->pts[l->count++] = v;
-        else if (sp_pointset_add(out, j, &v))
-            st = SP_ERR_NOMEM;
+        }
+        if (pts->pts[i].amp.kind == SP_AMP_KNOTS) {
+            sp_emitter v = pts->pts[i];
+            v.nregions = L->res[i].cnt;
+            v.regions = block[L->res[i].buf - b0] + L->res[i].off;
+            st = sp_pointset_add(out, j, &v) ? SP_ERR_NOMEM : SP_OK;
+            i++;
+            continue;
+        }
+        int k = i + 1; /* a run of visible emitters without knots: one copy */
+        while (k < pts->count && L->res[k].cnt > 0 && pts->pts[k].amp.kind != SP_AMP_KNOTS)
+            k++;
+        sp_emitter *v = l->pts + l->count;
+        memcpy(v, pts->pts + i, (size_t)(k - i) * sizeof *v);
+        for (int q = i; q < k; q++, v++) {
+            v->nregions = L->res[q].cnt;
+            v->regions = block[L->res[q].buf - b0] + L->res[q].off;
+        }
+        l->count += k - i;
+        i = k;
     }
     if (block != small)
         free(block);
