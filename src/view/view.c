@@ -204,11 +204,12 @@ static long smooth_long(double v)
  * smooth (so Q is too, for the direct path's full FFT).  The fast path
  * needs only the P ~ pupil / dp outputs of the pupil grid, and computes
  * them as qk FFTs of length ql plus qk P twiddled sums (view_fast.c): the
- * split minimises its cost, about 2 Q + qk P operations (measured: FFTW's
- * time per point was nearly the same for ql 512..2048 and 1.5 times more
- * at 4096, out of the first-level cache; a twiddled sum costs about half
- * a point).  Q overshoots qmin by a few percent at most, which only makes
- * the pupil step finer than the limit. */
+ * split minimises its cost, about 2 Q + qk P operations (measured with
+ * contiguous rows, 2026-12-24: FFTW's time per point was nearly the same
+ * for ql 256..1024 and 1.6 times more from 2048 on, out of the first-level
+ * cache; a twiddled sum costs about half a point).  Q overshoots qmin by a
+ * few percent at most, which only makes the pupil step finer than the
+ * limit. */
 static void pupil_length(const spv_geom *g, double qmin, int *qk, int *ql)
 {
     double p_est = g->pupil * qmin / (g->M * g->pitch) + 1.0;
@@ -219,7 +220,7 @@ static void pupil_length(const spv_geom *g, double qmin, int *qk, int *ql)
         if (l < 0.25 * p_est && 2 * l <= qmin)
             continue;
         long k = smooth_long(qmin / (double)l);
-        double cost = (l > 2048 ? 3.0 : 2.0) * (double)(k * l) + (double)k * p_est;
+        double cost = (l >= 2048 ? 3.0 : 2.0) * (double)(k * l) + (double)k * p_est;
         if (k * l >= (1L << 28) || cost >= best)
             continue;
         best = cost;
@@ -376,18 +377,25 @@ static int keep_bin(const spv_geom *g, long m)
  * constant k Z_e), the pupil-start phase of the baseband FFT. */
 void spv_band_factors(const spv_geom *g, double complex *S)
 {
-    double inv_l2 = 1.0 / (g->lambda * g->lambda);
-    for (int j = 0; j < g->nb; j++) {
-        long m = g->m_lo + j;
-        double f = g->sin_theta / g->lambda + m * g->df;
-        if (f * f >= inv_l2 || !keep_bin(g, m)) {
-            S[j] = 0;
-            continue;
-        }
-        double kz_phase = 2.0 * M_PI * g->ze * (sqrt(inv_l2 - f * f) - 1.0 / g->lambda);
-        double ph = -2.0 * M_PI * (m * g->df) * g->x_first + kz_phase +
+    enum { CHUNK = 256 }; /* phases on the stack, then one vectorised cis */
+    double inv_l2 = 1.0 / (g->lambda * g->lambda), ph[CHUNK];
+    for (int j0 = 0; j0 < g->nb; j0 += CHUNK) {
+        int n = g->nb - j0 < CHUNK ? g->nb - j0 : CHUNK;
+        for (int i = 0; i < n; i++) {
+            long m = g->m_lo + j0 + i;
+            double f = g->sin_theta / g->lambda + m * g->df;
+            double kz = f * f < inv_l2 ? sqrt(inv_l2 - f * f) : 0.0;
+            double kz_phase = 2.0 * M_PI * g->ze * (kz - 1.0 / g->lambda);
+            ph[i] = -2.0 * M_PI * (m * g->df) * g->x_first + kz_phase +
                     2.0 * M_PI * ((m - g->m_c) * g->df) * g->p0;
-        S[j] = (g->a_ref / g->M) * (cos(ph) + I * sin(ph)); /* one sincos */
+        }
+        spv_cis(ph, n, S + j0);
+        for (int i = 0; i < n; i++) {
+            long m = g->m_lo + j0 + i;
+            double f = g->sin_theta / g->lambda + m * g->df;
+            int keep = f * f < inv_l2 && keep_bin(g, m); /* evanescent, filtered */
+            S[j0 + i] = keep ? (g->a_ref / g->M) * S[j0 + i] : 0;
+        }
     }
 }
 

@@ -20,11 +20,14 @@
  *    power of two, spv_geom) and the input index n = qk n1 + r:
  *        G_q = sum_{r < qk} e^{i 2 pi r q / Q} Y_r[q mod ql],
  *        Y_r[o] = sum_{n1 < ql} g[qk n1 + r] e^{i 2 pi n1 o / ql},
- *    qk FFTs of length ql on the decimated band (one strided FFTW plan) and
- *    qk P twiddled sums: the first step of Cooley-Tukey with the second
- *    step evaluated at the outputs used only.  Exact (a reordering of the
- *    same sum); for Mark I 10 x 2048 points plus 10 x 667 sums instead of
- *    one FFT of 20250 (2.5-3 times faster).
+ *    qk FFTs of length ql on the decimated band and qk P twiddled sums:
+ *    the first step of Cooley-Tukey with the second step evaluated at the
+ *    outputs used only.  Exact (a reordering of the same sum); for Mark I
+ *    20 x 1024 points plus 20 x 667 sums instead of one FFT of 20250.
+ *    The band product writes the decimated rows itself (band_seg: each run
+ *    of the band cut by rows, the band factors stored in that order), so
+ *    the qk DFTs run on contiguous rows, 1.3-2 times faster in FFTW than on
+ *    the strided band.
  *
  * 3. The eye's sum as a convolution.  The per-column phase r_c0 does not
  *    change |.|^2; without it K depends on x_c - p_q only:
@@ -62,9 +65,12 @@
  * Plans are taken from the process's cache (view_plans.c): planning even
  * with FFTW_ESTIMATE cost as much as a view's per-eye work.
  *
- * Cost per line, Mark I at 600 mm (M = 92160, Q = 20480 = 10 x 2048,
+ * Tables (band factors, kernel, carrier, twiddles: ~20 000 values of
+ * exp(i phi) per view) use spv_cis, a vectorised sincos (view_cis.c).
+ *
+ * Cost per line, Mark I at 600 mm (M = 92160, Q = 20480 = 20 x 1024,
  * P = 667, 793 columns, m = 10, Fp = 1024): one r2c of M shared (double),
- * then per view the band's nb ~ 11000 products, 10 FFTs of 2048 and 6670
+ * then per view the band's nb ~ 11000 products, 20 FFTs of 1024 and 13340
  * twiddled products, 10 FFTs of 1024, 10240 products and one FFT of
  * 1024, instead of the direct path's cols x P kernel (529k sincos per
  * view) and 529k complex multiply-adds per line.  Figures: `scanplane
@@ -80,6 +86,16 @@
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The per-line loops (band products, twiddled sums, the convolution's
+ * products) are built for x86-64-v4, -v3 and the baseline and picked at run
+ * time (GCC target_clones).  No contraction into FMA (C11 mode: -ffp-
+ * contract=off), so the widths differ only in the order FFTW sums. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
+#define VIEW_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define VIEW_CLONES
+#endif
 
 /* Smallest n >= v (n >= 1) with no prime factor above 5. */
 static int smooth_int(double v)
@@ -127,6 +143,15 @@ typedef struct band_run {
 #define MAX_RUNS 8 /* nb <= Q < M: the band meets each of 0, M/2, M at most
                       once and the slots wrap at most once                 */
 
+/* The part of a run that falls in one row of the decimated pupil input:
+ * slots qk (col0 + j) + row, j < n, whose spectrum values are
+ * T[t0 + tstep j] (conjugated when conj) and whose band factors are
+ * Sd[s0 + j]. */
+typedef struct band_seg {
+    int row, col0, n, conj, s0;
+    long t0, tstep;
+} band_seg;
+
 /* One view. */
 typedef struct fast_view {
     const spv_geom *g;
@@ -141,14 +166,14 @@ typedef struct fast_view {
 /* Views that share one pupil field (same eye, band and pupil grid). */
 typedef struct fast_pupil {
     const spv_geom *g;      /* the first view of the group                 */
-    float complex *S;       /* nb band factors                             */
-    band_run run[MAX_RUNS]; /* where the band's bins come from and go      */
-    int nrun;
+    float complex *Sd;      /* nb band factors, in segment order           */
+    band_seg *seg;          /* the band cut by runs and decimated rows     */
+    int nseg;
     float complex *carrier; /* P: dp exp(i 2 pi f_c (p_q - X_e))           */
     float complex *tw;      /* qk x P: exp(i 2 pi r q / Q), shared by the groups
                                of one (Q, qk, P); owned when tw_owner       */
     int tw_owner;
-    fftwf_plan many;        /* qk DFTs of length ql, input stride qk        */
+    fftwf_plan many;        /* qk DFTs of length ql, rows in and out        */
 } fast_pupil;
 
 typedef struct fast_job {
@@ -218,14 +243,19 @@ static void fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
     int m = g->conv_m, C = g->cols, Lh = (C - 1) * m + g->P;
     double x0 = g->xf_lo + 0.5 * (g->xf_hi - g->xf_lo) / C;
     double s0 = x0 - (g->p0 + (g->P - 1) * g->dp);
+    double *ph = (double *)out; /* the phases, until the FFT overwrites them */
     for (int r = 0; r < m; r++) {
         for (int k = 0; k < v->Fp; k++) {
             long u = k < C ? k : k - (long)v->Fp;
-            long t = m * u + g->P - 1 - r;
-            double s = s0 + (double)t * g->dp;
+            double s = s0 + (double)(m * u + g->P - 1 - r) * g->dp;
             /* k (sqrt(s^2 + L^2) - L) written without cancellation */
-            double ph = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
-            buf[k] = t >= 0 && t < Lh ? (cos(ph) + I * sin(ph)) / v->Fp : 0;
+            ph[k] = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
+        }
+        spv_cis(ph, v->Fp, buf);
+        for (int k = 0; k < v->Fp; k++) {
+            long u = k < C ? k : k - (long)v->Fp;
+            long t = m * u + g->P - 1 - r;
+            buf[k] = t >= 0 && t < Lh ? buf[k] / v->Fp : 0;
         }
         fftw_execute_dft(row_fwd, buf, out);
         for (int k = 0; k < v->Fp; k++)
@@ -240,7 +270,8 @@ static void job_free(fast_job *j)
     for (int i = 0; j->v && i < j->n; i++)
         fftwf_free(j->v[i].H);
     for (int i = 0; j->pu && i < j->npupil; i++) {
-        free(j->pu[i].S);
+        free(j->pu[i].Sd);
+        free(j->pu[i].seg);
         free(j->pu[i].carrier);
         if (j->pu[i].tw_owner)
             free(j->pu[i].tw);
@@ -286,12 +317,72 @@ static int band_runs(const spv_geom *g, band_run *run)
 static float complex *pupil_twiddles(const spv_geom *g)
 {
     float complex *tw = malloc(sizeof *tw * (size_t)g->qk * (size_t)g->P);
-    for (int r = 0; tw && r < g->qk; r++)
-        for (int q = 0; q < g->P; q++) {
-            double a = (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q);
-            tw[(size_t)r * g->P + q] = (float)cos(a) + I * (float)sin(a);
-        }
+    double *a = malloc(sizeof *a * (size_t)g->P);
+    double complex *c = malloc(sizeof *c * (size_t)g->P);
+    for (int r = 0; tw && a && c && r < g->qk; r++) {
+        for (int q = 0; q < g->P; q++)
+            a[q] = (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q);
+        spv_cis(a, g->P, c);
+        for (int q = 0; q < g->P; q++)
+            tw[(size_t)r * g->P + q] = (float complex)c[q];
+    }
+    if (!a || !c) {
+        free(tw);
+        tw = NULL;
+    }
+    free(a);
+    free(c);
     return tw;
+}
+
+/* Cut each run into its rows of the decimated input (slot s = qk n1 + r
+ * goes to row r, column n1) and lay the band factors S out in the same
+ * order, so that the per-line product reads them contiguously and writes
+ * contiguous rows for the row DFTs.  At most MAX_RUNS qk segments. */
+static int band_segments(const spv_geom *g, const band_run *run, int nrun,
+                         const double complex *S, fast_pupil *pu)
+{
+    pu->seg = malloc(sizeof *pu->seg * (size_t)nrun * (size_t)g->qk);
+    if (!pu->seg)
+        return 0;
+    int ns = 0, s0 = 0;
+    for (int row = 0; row < g->qk; row++)
+        for (int k = 0; k < nrun; k++) {
+            const band_run *r = &run[k];
+            int i0 = (int)(((row - r->slot0) % g->qk + g->qk) % g->qk);
+            if (i0 >= r->n)
+                continue;
+            band_seg *sg = &pu->seg[ns++];
+            sg->row = row;
+            sg->n = (r->n - 1 - i0) / g->qk + 1;
+            sg->col0 = (int)((r->slot0 + i0) / g->qk);
+            sg->conj = r->dir < 0;
+            sg->t0 = r->t0 + (long)r->dir * i0;
+            sg->tstep = (long)r->dir * g->qk;
+            sg->s0 = s0;
+            for (int i = 0; i < sg->n; i++)
+                pu->Sd[s0 + i] = (float complex)S[r->b0 + i0 + (long)g->qk * i];
+            s0 += sg->n;
+        }
+    pu->nseg = ns;
+    return 1;
+}
+
+/* carrier[q] = dp exp(i 2 pi f_c (p_q - X_e)) for the P pupil samples. */
+static int pupil_carrier(const spv_geom *g, float complex *carrier)
+{
+    double *a = malloc(sizeof *a * (size_t)g->P);
+    double complex *c = malloc(sizeof *c * (size_t)g->P);
+    int ok = a && c;
+    for (int q = 0; ok && q < g->P; q++)
+        a[q] = 2.0 * M_PI * g->f_c * (g->p0 + q * g->dp - g->xe);
+    if (ok)
+        spv_cis(a, g->P, c);
+    for (int q = 0; ok && q < g->P; q++)
+        carrier[q] = (float complex)(g->dp * c[q]);
+    free(a);
+    free(c);
+    return ok;
 }
 
 static int setup_pupil(fast_job *j, fast_pupil *pu, const spv_geom *g)
@@ -299,23 +390,21 @@ static int setup_pupil(fast_job *j, fast_pupil *pu, const spv_geom *g)
     pu->g = g;
     size_t nb = (size_t)(g->nb > 0 ? g->nb : 1);
     double complex *S = malloc(sizeof *S * nb);
-    pu->S = malloc(sizeof *pu->S * nb);
+    band_run run[MAX_RUNS];
+    int nrun = band_runs(g, run);
+    pu->Sd = malloc(sizeof *pu->Sd * nb);
     pu->carrier = malloc(sizeof *pu->carrier * (size_t)g->P);
-    int ok = S && pu->S && pu->carrier && (pu->nrun = band_runs(g, pu->run)) >= 0;
+    int ok = S && pu->Sd && pu->carrier && nrun >= 0;
     if (ok) {
         spv_band_factors(g, S);
-        for (int b = 0; b < g->nb; b++)
-            pu->S[b] = (float complex)S[b];
-        for (int q = 0; q < g->P; q++) {
-            double a = 2.0 * M_PI * g->f_c * (g->p0 + q * g->dp - g->xe);
-            pu->carrier[q] = (float)(g->dp * cos(a)) + I * (float)(g->dp * sin(a));
-        }
+        ok = band_segments(g, run, nrun, S, pu);
+        ok = ok && pupil_carrier(g, pu->carrier);
         for (fast_pupil *o = j->pu; o < pu && !pu->tw; o++)
             if (o->g->Q == g->Q && o->g->qk == g->qk && o->g->P == g->P)
                 pu->tw = o->tw;
         if (!pu->tw)
             pu->tw_owner = (pu->tw = pupil_twiddles(g)) != NULL;
-        ok = pu->tw != NULL;
+        ok = ok && pu->tw != NULL;
     }
     free(S);
     return ok;
@@ -375,7 +464,7 @@ static sp_status job_setup(sp_context *ctx, fast_job *j, const spv_geom *geoms, 
     }
     for (int i = 0; ok && i < j->npupil; i++) {
         const spv_geom *g = j->pu[i].g;
-        ok = (j->pu[i].many = plan_for(j, SPV_PLANF_STRIDED_BACKWARD, g->ql, g->qk)) != NULL;
+        ok = (j->pu[i].many = plan_for(j, SPV_PLANF_ROWS_BACKWARD, g->ql, g->qk)) != NULL;
     }
     ok = ok && setup_convolutions(j);
     if (ok)
@@ -419,37 +508,39 @@ static int work_alloc(fast_work *w, const fast_job *j)
     return 1;
 }
 
-/* The band of group pu times its factors S into its slots of gin (the
- * double spectrum rounded to float here); zeros instead when clear. */
+/* One segment of the band: the double spectrum rounded to float, times
+ * its factors, into a contiguous part of a row of gin. */
+VIEW_CLONES static void segment_product(const double *restrict t, long tstep, int conj,
+                                        const float *restrict s, float *restrict out, int n)
+{
+    float sign = conj ? -1.0f : 1.0f; /* the mirrored half, conjugated */
+    for (int i = 0; i < n; i++) {
+        float tr = (float)t[2 * tstep * i], ti = sign * (float)t[2 * tstep * i + 1];
+        out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
+        out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
+    }
+}
+
+/* The band of group pu times its factors into its slots of gin (qk rows
+ * of ql: the decimated input of the row DFTs); zeros instead when clear. */
 static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftwf_complex *gin,
                             int clear)
 {
-    for (int k = 0; k < pu->nrun; k++) {
-        const band_run *r = &pu->run[k];
-        const float *restrict s = (const float *)(pu->S + r->b0);
-        float *restrict out = (float *)(gin + r->slot0);
-        const double *restrict t = (const double *)(T + r->t0);
-        if (clear) {
-            memset(out, 0, sizeof(float) * 2 * (size_t)r->n);
-        } else if (r->dir > 0) {
-#pragma omp simd
-            for (int i = 0; i < r->n; i++) {
-                float tr = (float)t[2 * i], ti = (float)t[2 * i + 1];
-                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
-                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
-            }
-        } else { /* the mirrored half, conjugated */
-            for (int i = 0; i < r->n; i++) {
-                float tr = (float)t[-2 * i], ti = -(float)t[-2 * i + 1];
-                out[2 * i] = tr * s[2 * i] - ti * s[2 * i + 1];
-                out[2 * i + 1] = tr * s[2 * i + 1] + ti * s[2 * i];
-            }
-        }
+    int ql = pu->g->ql;
+    for (int k = 0; k < pu->nseg; k++) {
+        const band_seg *sg = &pu->seg[k];
+        float *out = (float *)(gin + (size_t)sg->row * ql + sg->col0);
+        if (clear)
+            memset(out, 0, sizeof(float) * 2 * (size_t)sg->n);
+        else
+            segment_product((const double *)(T + sg->t0), sg->tstep, sg->conj,
+                            (const float *)(pu->Sd + sg->s0), out, sg->n);
     }
 }
 
 /* W += tw_r Y_r over the pupil samples q (Y_r periodic with period ql). */
-static void add_twiddled(const float *tw, const float *y, int ql, int P, float *W)
+VIEW_CLONES static void add_twiddled(const float *restrict tw, const float *restrict y, int ql,
+                                     int P, float *restrict W)
 {
     for (int q0 = 0; q0 < P; q0 += ql) {
         int n = P - q0 < ql ? P - q0 : ql;
@@ -488,6 +579,22 @@ static void pupil_field(const fast_pupil *pu, fast_work *w, fftwf_complex *gin,
         W[q] = cmulf(W[q], pu->carrier[q]);
 }
 
+/* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase component
+ * of W (stride m), H_r the kernel's: contiguous inner loops. */
+VIEW_CLONES static void conv_products(const float *restrict x, const float *restrict h, int m,
+                                      int Fp, float *restrict y)
+{
+    memset(y, 0, sizeof(float) * 2 * (size_t)Fp);
+    for (int l = 0; l < m; l++) {
+        const float *xl = x + 2 * (size_t)l * Fp, *hl = h + 2 * (size_t)l * Fp;
+        for (int k = 0; k < Fp; k++) {
+            float xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
+            y[2 * k] += xr * hr - xi * hi;
+            y[2 * k + 1] += xr * hi + xi * hr;
+        }
+    }
+}
+
 /* One view of one line: the m transforms of W's polyphase components,
  * the kernel's products summed over r, inverse, |.|^2 into row j. */
 static void view_row(const fast_view *v, fast_work *w, const fftwf_complex *W, int j)
@@ -506,20 +613,7 @@ static void view_row(const fast_view *v, fast_work *w, const fftwf_complex *W, i
             row[q1] = W[m * q1 + r];
     }
     fftwf_execute_dft(v->fwd, w->xin, w->xout);
-    /* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase
-     * component of W (stride m): contiguous inner loops */
-    const float *x = (const float *)w->xout, *h = (const float *)v->H;
-    float *y = (float *)w->Y;
-    memset(y, 0, sizeof(float) * 2 * (size_t)v->Fp);
-    for (int l = 0; l < g->conv_m; l++) {
-        const float *xl = x + 2 * (size_t)l * v->Fp, *hl = h + 2 * (size_t)l * v->Fp;
-#pragma omp simd
-        for (int k = 0; k < v->Fp; k++) {
-            float xr = xl[2 * k], xi = xl[2 * k + 1], hr = hl[2 * k], hi = hl[2 * k + 1];
-            y[2 * k] += xr * hr - xi * hi;
-            y[2 * k + 1] += xr * hi + xi * hr;
-        }
-    }
+    conv_products((const float *)w->xout, (const float *)v->H, m, v->Fp, (float *)w->Y);
     fftwf_execute_dft(v->inv, w->Y, w->Y);
     float *row = v->img + (size_t)j * g->cols;
     for (int c = 0; c < g->cols; c++) {

@@ -61,14 +61,18 @@ const spv_geom *spv_plan_geom(const spv_plan *p);
 typedef enum spv_plan_kind {
     SPV_PLAN_R2C,               /* double: real n -> n/2 + 1, out of place  */
     SPV_PLAN_FORWARD,           /* double: length n, out of place           */
-    SPV_PLANF_STRIDED_BACKWARD, /* float: howmany DFTs of length n, input
-                                   stride howmany (decimated), rows of n out */
+    SPV_PLANF_ROWS_BACKWARD,    /* float: howmany backward DFTs of length n,
+                                   rows of n in and out, out of place       */
     SPV_PLANF_ROWS_FORWARD,     /* float: howmany forward DFTs of length n,
                                    rows of n in and out, out of place       */
     SPV_PLANF_BACKWARD_INPLACE  /* float: length n                          */
 } spv_plan_kind;
 void *spv_fft_plan(spv_plan_kind kind, int n, int howmany, int *owned);
 void spv_fft_release(spv_plan_kind kind, void *plan, int owned);
+
+/* out[i] = exp(i phi[i]) for i < n (view_cis.c: a vectorised sincos, within
+ * about 1e-15 of libm's; libm's own beyond |phi| = 3e6). */
+void spv_cis(const double *phi, int n, double complex *out);
 
 /* Spectral helpers shared with the fast path. */
 /* Bin m of the zero-padded line spectrum T (r2c, length M), periodic in m. */

@@ -36,7 +36,7 @@ static cached_plan cache[SPV_PLAN_CACHE];
 static int ncached;
 static pthread_mutex_t planner = PTHREAD_MUTEX_INITIALIZER;
 
-static int is_float(spv_plan_kind kind) { return kind >= SPV_PLANF_STRIDED_BACKWARD; }
+static int is_float(spv_plan_kind kind) { return kind >= SPV_PLANF_ROWS_BACKWARD; }
 
 static fftw_plan make_double(spv_plan_kind kind, int n, fftw_complex *a, fftw_complex *b)
 {
@@ -50,15 +50,12 @@ static fftwf_plan make_float(spv_plan_kind kind, int n, int howmany, fftwf_compl
 {
     if (kind == SPV_PLANF_BACKWARD_INPLACE)
         return fftwf_plan_dft_1d(n, a, a, FFTW_BACKWARD, FFTW_ESTIMATE);
-    if (kind == SPV_PLANF_ROWS_FORWARD) /* rows of n in and out */
-        return fftwf_plan_many_dft(1, &n, howmany, a, NULL, 1, n, b, NULL, 1, n,
-                                   FFTW_FORWARD, FFTW_ESTIMATE);
-    /* howmany DFTs of length n on the decimated input (stride howmany),
-     * rows of n out: the pruned pupil transform reads the band where it
-     * lies (transposing it first cost more than the 1.5 times faster
-     * contiguous DFTs saved) */
-    return fftwf_plan_many_dft(1, &n, howmany, a, NULL, howmany, 1, b, NULL, 1, n,
-                               FFTW_BACKWARD, FFTW_ESTIMATE);
+    /* rows of n in and out: the pupil transform's decimated band is laid
+     * out in rows by the band product itself (view_fast.c), and FFTW's
+     * contiguous row DFTs were 1.3-2 times faster than strided ones */
+    int sign = kind == SPV_PLANF_ROWS_FORWARD ? FFTW_FORWARD : FFTW_BACKWARD;
+    return fftwf_plan_many_dft(1, &n, howmany, a, NULL, 1, n, b, NULL, 1, n, sign,
+                               FFTW_ESTIMATE);
 }
 
 static void *make_plan(spv_plan_kind kind, int n, int howmany)
