@@ -89,8 +89,11 @@
 
 /* The per-line loops (band products, twiddled sums, the convolution's
  * products) are built for x86-64-v4, -v3 and the baseline and picked at run
- * time (GCC target_clones).  No contraction into FMA (C11 mode: -ffp-
- * contract=off), so the widths differ only in the order FFTW sums. */
+ * time (GCC target_clones).  The v3/v4 clones' complex products may use
+ * fused multiply-adds (GCC's vectoriser forms them from complex-multiply
+ * patterns even under C11's -ffp-contract=off), so a view's last bits
+ * depend on the machine, well within the float rounding the tests allow;
+ * on one machine they are the same from run to run. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
 #define VIEW_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
