@@ -7,8 +7,9 @@
  *   - the same against the direct single view and against the direct
  *     per-eye sweep (the gain of the sharing),
  *   - the largest difference between the fast and the direct images.
- * Times are thread CPU seconds, best of repeats, so that other processes on
- * a shared machine count less; the ratios are what to read.
+ * Times are thread CPU seconds, best of repeats (one view and the sweep
+ * alternating: 7 pairs, 3 with --quick), so that other processes on a
+ * shared machine count less; the ratios are what to read.
  */
 #include "cli/cli.h"
 #include "scanplane/view.h"
@@ -65,28 +66,39 @@ static void run_free(view_run *r)
         sp_view_image_free(&r->ims[i]);
 }
 
-/* Best CPU seconds of `reps` runs; the images of the last run are kept. */
-static int time_run(view_run *r, sp_backend b, int reps, double *best)
+/* One run of r with backend b; *best is lowered to its CPU seconds.  The
+ * images are kept until the next run. */
+static int run_once(view_run *r, sp_backend b, double *best)
 {
     sp_backend keep = r->ctx->backend;
     r->ctx->backend = b;
-    *best = INFINITY;
-    int rc = 0;
-    for (int k = 0; !rc && k < reps; k++) {
-        run_free(r);
-        double t = cpu_s();
-        if (r->n == 1) {
-            sp_view_opts o = r->o;
-            o.eye_x_mm = 0.5 * (r->lo + r->hi);
-            rc = sp_view_render(r->ctx, r->d, r->frame, &o, &r->ims[0]) != SP_OK;
-        } else {
-            rc = sp_view_sweep(r->ctx, r->d, r->frame, &r->o, SP_SWEEP_EYE, r->lo, r->hi,
-                               r->n, r->ims) != SP_OK;
-        }
-        t = cpu_s() - t;
-        *best = t < *best ? t : *best;
+    run_free(r);
+    double t = cpu_s();
+    int rc;
+    if (r->n == 1) {
+        sp_view_opts o = r->o;
+        o.eye_x_mm = 0.5 * (r->lo + r->hi);
+        rc = sp_view_render(r->ctx, r->d, r->frame, &o, &r->ims[0]) != SP_OK;
+    } else {
+        rc = sp_view_sweep(r->ctx, r->d, r->frame, &r->o, SP_SWEEP_EYE, r->lo, r->hi, r->n,
+                           r->ims) != SP_OK;
     }
+    t = cpu_s() - t;
+    *best = t < *best ? t : *best;
     r->ctx->backend = keep;
+    return rc;
+}
+
+/* Best CPU seconds of `reps` runs of a and of b, alternating a and b so
+ * that a slow spell of a shared machine weighs on both alike (the ratio
+ * of the two is the figure). */
+static int time_pair(view_run *a, view_run *b, sp_backend be, int reps, double *ta,
+                     double *tb)
+{
+    *ta = *tb = INFINITY;
+    int rc = 0;
+    for (int k = 0; !rc && k < reps; k++)
+        rc = run_once(a, be, ta) || run_once(b, be, tb);
     return rc;
 }
 
@@ -123,20 +135,20 @@ int sp_bench_view(sp_context *ctx0, const sp_display *d0, int quick)
     int rc = sp_view_zone(&ctx, &d, 0.0, one_f.o.pupil_mm, &one_f.lo, &one_f.hi) != SP_OK;
     view_run one_r = one_f, sw_f = one_f, sw_r = one_f;
     sw_f.n = sw_r.n = 7;
-    int reps = quick ? 2 : 3;
-    double t1f = 0, t1r = 0, t7f = 0, t7r = 0;
-    rc = rc || time_run(&one_f, SP_BACKEND_FAST, reps, &t1f) ||
-         time_run(&one_r, SP_BACKEND_REFERENCE, reps, &t1r) ||
-         time_run(&sw_f, SP_BACKEND_FAST, reps, &t7f) ||
-         time_run(&sw_r, SP_BACKEND_REFERENCE, quick ? 1 : 2, &t7r);
+    int reps = quick ? 3 : 7;
+    double t1f = 0, t1r = INFINITY, t7f = 0, t7r = INFINITY;
+    rc = rc || time_pair(&one_f, &sw_f, SP_BACKEND_FAST, reps, &t1f, &t7f);
+    for (int k = 0; !rc && k < (quick ? 1 : 2); k++)
+        rc = run_once(&one_r, SP_BACKEND_REFERENCE, &t1r) ||
+             run_once(&sw_r, SP_BACKEND_REFERENCE, &t7r);
     if (rc) {
         sp_cli_error(&ctx);
     } else {
         const sp_view_image *im = &one_f.ims[0];
         printf("view benchmark: %d scanplanes x %d samples, eye at %g mm, focus %g mm, "
                "pupil %g mm: %d columns, %d pupil samples (thread CPU time, 1 thread, "
-               "best of repeats)\n", d.scanplanes, d.samples, im->eye_z_mm, im->focus_mm,
-               im->pupil_mm, im->cols, im->pupil_samples);
+               "best of %d alternating runs)\n", d.scanplanes, d.samples, im->eye_z_mm,
+               im->focus_mm, im->pupil_mm, im->cols, im->pupil_samples, reps);
         printf("  one view:   fast %8.1f ms   reference (direct) %8.1f ms   ratio %5.2f\n",
                1e3 * t1f, 1e3 * t1r, t1r / t1f);
         printf("  7-eye sweep: fast %7.1f ms   reference (per eye)  %7.1f ms   ratio %5.2f\n",
