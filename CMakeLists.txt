@@ -107,6 +107,9 @@ sp_stage(flat)
 # picked at run time inside the kernel (target_clones), not by -march.
 target_compile_options(sp_fringe PRIVATE -O3 -fno-math-errno)
 target_compile_options(sp_facet PRIVATE -O2 -fno-math-errno)
+# The views' table loops take square roots of non-negative arguments only:
+# without errno they vectorise.
+target_compile_options(sp_view PRIVATE -fno-math-errno)
 # Generator of src/facet/erf45_table.h (run by hand; see the file).
 add_executable(gen_erf45 EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/tools/gen_erf45.c)
 target_link_libraries(gen_erf45 PRIVATE PkgConfig::CERF ${M_LIB})

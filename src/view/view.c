@@ -357,44 +357,49 @@ double complex spv_t_bin(const fftw_complex *T, long M, long m)
     return i <= M / 2 ? T[i] : conj(T[M - i]);
 }
 
-/* 1 when band bin m survives the virtual-only filter: t frequency in
+/* 1 when band bin m (i = m mod M) survives the virtual-only filter: t frequency in
  * (f_guard, 1/(2 pitch)) of the principal band.  f_guard = SPV_GUARD_CYCLES
  * / (N pitch): the zero order is a plane wave cut by the line's aperture, a
  * sinc of width 1 / (N pitch) around f = 0 whose tails reach f > 0; the guard
  * removes all but about 1 / (pi^2 SPV_GUARD_CYCLES) of its energy. */
-static int keep_bin(const spv_geom *g, long m)
+static int keep_bin(const spv_geom *g, long i, long guard)
 {
-    if (!g->virtual_only)
-        return 1;
-    long i = m % g->M;
-    if (i < 0)
-        i += g->M;
-    long guard = (long)ceil(SPV_GUARD_CYCLES * (double)g->M / g->N);
-    return i > guard && i < g->M / 2;
+    return !g->virtual_only || (i > guard && i < g->M / 2);
 }
 
 /* S_m: 1/M, the shift to sample 0, exact kz propagation (minus the
  * constant k Z_e), the pupil-start phase of the baseband FFT. */
+/* The phases of S for the n bins m0, m0 + 1, ...: the shift to sample 0,
+ * the exact kz propagation (minus the constant k Z_e; 0 for evanescent
+ * bins, which are dropped), the pupil-start phase. */
+SPV_CLONES static void band_phases(const spv_geom *g, double m0, int n, double *restrict ph)
+{
+    double inv_l2 = 1.0 / (g->lambda * g->lambda), f0 = g->sin_theta / g->lambda;
+    double df = g->df, ze = g->ze, inv_l = 1.0 / g->lambda, xf = g->x_first, p0 = g->p0;
+    double mc = (double)g->m_c;
+    for (int k = 0; k < n; k++) {
+        double m = m0 + k, f = f0 + m * df;
+        double kz2 = inv_l2 - f * f, kz = sqrt(kz2 > 0 ? kz2 : 0.0);
+        ph[k] = -2.0 * M_PI * (m * df) * xf + 2.0 * M_PI * ze * (kz - inv_l) +
+                2.0 * M_PI * ((m - mc) * df) * p0;
+    }
+}
+
 void spv_band_factors(const spv_geom *g, double complex *S)
 {
     enum { CHUNK = 256 }; /* phases on the stack, then one vectorised cis */
     double inv_l2 = 1.0 / (g->lambda * g->lambda), ph[CHUNK];
+    long guard = (long)ceil(SPV_GUARD_CYCLES * (double)g->M / g->N);
+    long i = g->m_lo % g->M; /* m mod M, stepped with the bins */
+    i = i < 0 ? i + g->M : i;
     for (int j0 = 0; j0 < g->nb; j0 += CHUNK) {
         int n = g->nb - j0 < CHUNK ? g->nb - j0 : CHUNK;
-        for (int i = 0; i < n; i++) {
-            long m = g->m_lo + j0 + i;
-            double f = g->sin_theta / g->lambda + m * g->df;
-            double kz = f * f < inv_l2 ? sqrt(inv_l2 - f * f) : 0.0;
-            double kz_phase = 2.0 * M_PI * g->ze * (kz - 1.0 / g->lambda);
-            ph[i] = -2.0 * M_PI * (m * g->df) * g->x_first + kz_phase +
-                    2.0 * M_PI * ((m - g->m_c) * g->df) * g->p0;
-        }
+        band_phases(g, (double)(g->m_lo + j0), n, ph);
         spv_cis(ph, n, S + j0);
-        for (int i = 0; i < n; i++) {
-            long m = g->m_lo + j0 + i;
-            double f = g->sin_theta / g->lambda + m * g->df;
-            int keep = f * f < inv_l2 && keep_bin(g, m); /* evanescent, filtered */
-            S[j0 + i] = keep ? (g->a_ref / g->M) * S[j0 + i] : 0;
+        for (int k = 0; k < n; k++, i = i + 1 == g->M ? 0 : i + 1) {
+            double f = g->sin_theta / g->lambda + (double)(g->m_lo + j0 + k) * g->df;
+            int keep = f * f < inv_l2 && keep_bin(g, i, guard); /* evanescent, filtered */
+            S[j0 + k] = keep ? (g->a_ref / g->M) * S[j0 + k] : 0;
         }
     }
 }

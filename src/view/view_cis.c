@@ -24,12 +24,6 @@
 
 #include <math.h>
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
-#define CIS_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define CIS_CLONES
-#endif
-
 #define CIS_REDUCE_MAX 3.0e6 /* |k| < 2^21: k P1 and k P2 exact */
 
 /* x + pi/2 k - (k P1 + k P2 + k P3): the parts of pi/2 (see above). */
@@ -69,7 +63,7 @@ static inline void sincos_reduced(double r, double *s, double *c)
     *c = 1.0 + z * pc;
 }
 
-CIS_CLONES static void cis_reduced(const double *restrict phi, int n, cis_consts k3,
+SPV_CLONES static void cis_reduced(const double *restrict phi, int n, cis_consts k3,
                                    double *restrict out)
 {
     for (int i = 0; i < n; i++) {

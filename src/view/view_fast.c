@@ -88,17 +88,7 @@
 #include <string.h>
 
 /* The per-line loops (band products, twiddled sums, the convolution's
- * products) are built for x86-64-v4, -v3 and the baseline and picked at run
- * time (GCC target_clones).  The v3/v4 clones' complex products may use
- * fused multiply-adds (GCC's vectoriser forms them from complex-multiply
- * patterns even under C11's -ffp-contract=off), so a view's last bits
- * depend on the machine, well within the float rounding the tests allow;
- * on one machine they are the same from run to run. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
-#define VIEW_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define VIEW_CLONES
-#endif
+ * products) and the kernel's phases are SPV_CLONES (view_internal.h). */
 
 /* Smallest n >= v (n >= 1) with no prime factor above 5. */
 static int smooth_int(double v)
@@ -240,6 +230,20 @@ static void *plan_for(fast_job *j, spv_plan_kind kind, int n, int howmany)
  * (0 elsewhere), u in [C - Fp, C) stored at u mod Fp, and
  * H_r = FFT_Fp(g_r) / Fp, computed in double (setup only, with the double
  * forward plan of length Fp on buf -> out) and kept in float. */
+/* ph[k] = -k (sqrt(s^2 + L^2) - L), written without cancellation, at
+ * s = s0 + t dp, t = m u + off, u = k for k < C and k - Fp above (the
+ * circular layout of g_r). */
+SPV_CLONES static void kernel_phases(double *restrict ph, int Fp, int C, int m, long off,
+                                      double s0, double dp, double kk, double L)
+{
+    double a = s0 + (double)off * dp, b = (double)m * dp; /* s = a + b u */
+    for (int k = 0; k < Fp; k++) {
+        double u = k < C ? (double)k : (double)k - Fp;
+        double s = a + b * u;
+        ph[k] = -kk * s * s / (sqrt(s * s + L * L) + L);
+    }
+}
+
 static void fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
                              fftw_complex *out, fftw_plan row_fwd)
 {
@@ -248,17 +252,13 @@ static void fill_conv_kernel(const spv_geom *g, fast_view *v, fftw_complex *buf,
     double s0 = x0 - (g->p0 + (g->P - 1) * g->dp);
     double *ph = (double *)out; /* the phases, until the FFT overwrites them */
     for (int r = 0; r < m; r++) {
-        for (int k = 0; k < v->Fp; k++) {
-            long u = k < C ? k : k - (long)v->Fp;
-            double s = s0 + (double)(m * u + g->P - 1 - r) * g->dp;
-            /* k (sqrt(s^2 + L^2) - L) written without cancellation */
-            ph[k] = -g->k * s * s / (sqrt(s * s + g->lprime * g->lprime) + g->lprime);
-        }
+        kernel_phases(ph, v->Fp, C, m, g->P - 1 - r, s0, g->dp, g->k, g->lprime);
         spv_cis(ph, v->Fp, buf);
+        double inv = 1.0 / v->Fp;
         for (int k = 0; k < v->Fp; k++) {
             long u = k < C ? k : k - (long)v->Fp;
             long t = m * u + g->P - 1 - r;
-            buf[k] = t >= 0 && t < Lh ? buf[k] / v->Fp : 0;
+            buf[k] = t >= 0 && t < Lh ? buf[k] * inv : 0;
         }
         fftw_execute_dft(row_fwd, buf, out);
         for (int k = 0; k < v->Fp; k++)
@@ -284,11 +284,9 @@ static void job_free(fast_job *j)
     free(j->plans);
 }
 
-/* Spectrum index of band bin b, and whether it is the conjugate half. */
-static long band_t_index(const spv_geom *g, int b, int *conj)
+/* Spectrum index of bin i = m mod M, and whether it is the conjugate half. */
+static long band_t_index(const spv_geom *g, long i, int *conj)
 {
-    long i = (g->m_lo + b) % g->M;
-    i = i < 0 ? i + g->M : i;
     *conj = i > g->M / 2; /* bin 0 and M/2 are never conjugated */
     return *conj ? g->M - i : i;
 }
@@ -298,10 +296,13 @@ static int band_runs(const spv_geom *g, band_run *run)
 {
     long slot = (g->m_lo - g->m_c) % g->Q;
     slot = slot < 0 ? slot + g->Q : slot;
+    long i = g->m_lo % g->M; /* m mod M, stepped with the bins (no division) */
+    i = i < 0 ? i + g->M : i;
     int nrun = 0;
-    for (int b = 0; b < g->nb; b++, slot = slot + 1 == g->Q ? 0 : slot + 1) {
+    for (int b = 0; b < g->nb;
+         b++, slot = slot + 1 == g->Q ? 0 : slot + 1, i = i + 1 == g->M ? 0 : i + 1) {
         int conj;
-        long t = band_t_index(g, b, &conj);
+        long t = band_t_index(g, i, &conj);
         band_run *r = nrun ? &run[nrun - 1] : NULL;
         if (r && slot != 0 && r->dir == (conj ? -1 : 1) &&
             t == r->t0 + (long)r->dir * r->n) {
@@ -323,8 +324,10 @@ static float complex *pupil_twiddles(const spv_geom *g)
     double *a = malloc(sizeof *a * (size_t)g->P);
     double complex *c = malloc(sizeof *c * (size_t)g->P);
     for (int r = 0; tw && a && c && r < g->qk; r++) {
-        for (int q = 0; q < g->P; q++)
-            a[q] = (2.0 * M_PI / g->Q) * (double)(((long)r * q) % g->Q);
+        for (long q = 0, rq = 0; q < g->P; q++) { /* rq = r q mod Q (r < Q) */
+            a[q] = (2.0 * M_PI / g->Q) * (double)rq;
+            rq = rq + r >= g->Q ? rq + r - g->Q : rq + r;
+        }
         spv_cis(a, g->P, c);
         for (int q = 0; q < g->P; q++)
             tw[(size_t)r * g->P + q] = (float complex)c[q];
@@ -513,7 +516,7 @@ static int work_alloc(fast_work *w, const fast_job *j)
 
 /* One segment of the band: the double spectrum rounded to float, times
  * its factors, into a contiguous part of a row of gin. */
-VIEW_CLONES static void segment_product(const double *restrict t, long tstep, int conj,
+SPV_CLONES static void segment_product(const double *restrict t, long tstep, int conj,
                                         const float *restrict s, float *restrict out, int n)
 {
     float sign = conj ? -1.0f : 1.0f; /* the mirrored half, conjugated */
@@ -542,7 +545,7 @@ static void band_into_slots(const fast_pupil *pu, const fftw_complex *T, fftwf_c
 }
 
 /* W += tw_r Y_r over the pupil samples q (Y_r periodic with period ql). */
-VIEW_CLONES static void add_twiddled(const float *restrict tw, const float *restrict y, int ql,
+SPV_CLONES static void add_twiddled(const float *restrict tw, const float *restrict y, int ql,
                                      int P, float *restrict W)
 {
     for (int q0 = 0; q0 < P; q0 += ql) {
@@ -584,7 +587,7 @@ static void pupil_field(const fast_pupil *pu, fast_work *w, fftwf_complex *gin,
 
 /* Y_k = sum_r X_r[k] H_r[k], X_r = FFT_Fp of the r-th polyphase component
  * of W (stride m), H_r the kernel's: contiguous inner loops. */
-VIEW_CLONES static void conv_products(const float *restrict x, const float *restrict h, int m,
+SPV_CLONES static void conv_products(const float *restrict x, const float *restrict h, int m,
                                       int Fp, float *restrict y)
 {
     memset(y, 0, sizeof(float) * 2 * (size_t)Fp);

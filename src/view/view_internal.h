@@ -11,6 +11,18 @@
 #include <complex.h>
 #include <fftw3.h>
 
+/* Loops built for x86-64-v4, -v3 and the baseline, picked at run time (GCC
+ * target_clones; other compilers and the sanitiser build: the baseline).
+ * The v3/v4 clones may use fused multiply-adds (GCC's vectoriser forms
+ * them from complex-multiply patterns even under C11's -ffp-contract=off),
+ * so a view's last bits depend on the machine, well within the float
+ * rounding the tests allow; on one machine they are the same every run. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SP_SANITIZE_BUILD)
+#define SPV_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SPV_CLONES
+#endif
+
 #define SPV_MAX_COLUMNS 65536 /* explicit --columns limit                */
 #define SPV_AUTO_COLUMNS 8192 /* cap of the automatic column count       */
 #define SPV_MAX_KERNEL 1.5e8  /* columns x pupil samples (16 bytes each)   */
