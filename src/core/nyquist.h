@@ -16,6 +16,7 @@
  * policy (scanplane.h, sp_nyquist_interval); ok = 0 when the band is empty. */
 typedef struct sp_nyquist_band {
     double s_lo, s_hi;
+    double q_lo, q_hi; /* sqrt(1 - s^2) at each end (the same for every point) */
     int ok;
 } sp_nyquist_band;
 

@@ -110,7 +110,10 @@ enum { GROUP_POLYS = 16 };
 #ifndef EMIT_K
 #define EMIT_K 8
 #endif
-#define COMP_MAX 32 /* components of a point's union kept unsorted */
+#define COMP_MAX 32
+#ifndef COHERENT_POINTS
+#define COHERENT_POINTS 8 /* input order kept when its groups average this many */
+#endif /* components of a point's union kept unsorted */
 #ifndef GROUP_SIZE_MM
 #define GROUP_SIZE_MM 0.5
 #endif
@@ -142,11 +145,13 @@ typedef struct occ_res {
 typedef struct line_ws {
     occ_tree tree;
     occ_pt *pt;
-    pt_key *keys, *keys2; /* keys2: radix sort scratch */
+    pt_key *keys, *keys2, *keys3; /* keys2: radix sort scratch; keys3: the
+                                     input order while Morton's is tried */
     occ_res *res;
     int cap_pt;
     occ_grp *grp;
     int ngrp, nkeys, cap_grp;
+    double bx0, bx1, bz0, bz1; /* bounding box of the usable points' sources */
 } line_ws;
 
 /* Candidate masks (one node's, consecutive in tree.mask) and their bound
@@ -314,7 +319,7 @@ static sp_status line_reserve(line_ws *L, int n)
             return SP_ERR_NOMEM;
         c *= 2;
     }
-    if (!(OCC_GROW(L->pt, c) && OCC_GROW(L->keys, c) && OCC_GROW(L->keys2, c) &&
+    if (!(OCC_GROW(L->pt, c) && OCC_GROW(L->keys, c) && OCC_GROW(L->keys2, c) && OCC_GROW(L->keys3, c) &&
           OCC_GROW(L->res, c) && OCC_GROW(L->grp, c)))
         return SP_ERR_NOMEM;
     L->cap_pt = L->cap_grp = c;
@@ -322,7 +327,7 @@ static sp_status line_reserve(line_ws *L, int n)
 }
 
 /* Spans of the line's points (dropped when empty, as in the all-pairs
- * loop), then Morton keys of the usable ones, sorted. */
+ * loop), and the usable ones in L->keys in input order. */
 static sp_status prepare_points(const sp_display *d, const sp_line *pts,
                                 const sp_occlude_opts *o, line_ws *L, occ_counts *c)
 {
@@ -357,7 +362,15 @@ static sp_status prepare_points(const sp_display *d, const sp_line *pts,
         z0 = dmin(z0, p->pz), z1 = dmax(z1, p->pz);
         L->keys[L->nkeys++] = (pt_key){0, i};
     }
-    double ext = dmax(x1 - x0, z1 - z0);
+    L->bx0 = x0, L->bx1 = x1, L->bz0 = z0, L->bz1 = z1;
+    return SP_OK;
+}
+
+/* The usable points (L->keys) in Morton order of their sources. */
+static void morton_order(line_ws *L)
+{
+    double x0 = L->bx0, z0 = L->bz0;
+    double ext = dmax(L->bx1 - x0, L->bz1 - z0);
     double s = ext > 0 ? 1048575.0 / ext : 0;
     for (int k = 0; k < L->nkeys; k++) {
         const occ_pt *p = &L->pt[L->keys[k].i];
@@ -367,7 +380,6 @@ static sp_status prepare_points(const sp_display *d, const sp_line *pts,
     }
     if (L->nkeys > 1)
         radix_keys(L->keys, L->keys2, L->nkeys);
-    return SP_OK;
 }
 
 static int add_poly(int *polys, int *n, int p)
@@ -1253,7 +1265,22 @@ static sp_status prepare_line(const sp_display *d, const sp_line *pts, const sp_
         st = prepare_points(d, pts, o, L, &w->c);
     if (st)
         return st;
+    /* Groups along the input order when it is coherent (dense surfaces
+     * come contour by contour, so neighbours follow each other: groups of
+     * about GROUP_SIZE_MM), else along the Morton order (edge points are
+     * sorted by x only) unless that makes more groups.  Any grouping gives
+     * the same result; this saves the sort where it is not needed. */
     make_groups(pts, L);
+    if (L->ngrp * (long)COHERENT_POINTS > L->nkeys) {
+        int ngrp = L->ngrp;
+        memcpy(L->keys3, L->keys, (size_t)L->nkeys * sizeof *L->keys);
+        morton_order(L);
+        make_groups(pts, L);
+        if (L->ngrp > ngrp) { /* the input order was better after all */
+            memcpy(L->keys, L->keys3, (size_t)L->nkeys * sizeof *L->keys);
+            make_groups(pts, L);
+        }
+    }
     double h0, h1;
     sp_display_extent(d, &h0, &h1);
     for (int i = 0; i < pts->count && !st; i++)
@@ -1358,6 +1385,7 @@ static void line_ws_free(line_ws *L)
     free(L->pt);
     free(L->keys);
     free(L->keys2);
+    free(L->keys3);
     free(L->res);
     free(L->grp);
 }
@@ -1365,7 +1393,7 @@ static void line_ws_free(line_ws *L)
 static size_t line_ws_bytes(const line_ws *L)
 {
     return sizeof *L + occ_tree_bytes(&L->tree) +
-           (size_t)L->cap_pt * (sizeof(occ_pt) + 2 * sizeof(pt_key) + sizeof(occ_res) + sizeof(occ_grp));
+           (size_t)L->cap_pt * (sizeof(occ_pt) + 3 * sizeof(pt_key) + sizeof(occ_res) + sizeof(occ_grp));
 }
 
 static void take_counts(thread_ws *w, occ_counts *c)

@@ -581,11 +581,61 @@ TEST(fields_and_knots_kept)
     check_fields_kept(2, "within a line");
 }
 
+/* A point of a line with its sort key: object, then the angle about the
+ * object's centre in that line (contour order for the convex sections). */
+typedef struct keyed_pt {
+    int object;
+    double angle;
+    sp_emitter e;
+} keyed_pt;
+
+static int cmp_keyed(const void *pa, const void *pb)
+{
+    const keyed_pt *a = pa, *b = pb;
+    if (a->object != b->object)
+        return a->object < b->object ? -1 : 1;
+    if (a->angle != b->angle) /* then along x: a flat section has two angles */
+        return a->angle < b->angle ? -1 : 1;
+    return (a->e.x > b->e.x) - (a->e.x < b->e.x);
+}
+
+/* Each line's points reordered along the objects' sections, free points
+ * (no polygon) last: the order dense population gives (contour by
+ * contour), so that the fast path groups them in input order. */
+static void contour_order(sp_pointset *pts, int nobj)
+{
+    for (int j = 0; j < pts->nlines; j++) {
+        sp_line *l = &pts->lines[j];
+        keyed_pt *k = malloc((size_t)(l->count > 0 ? l->count : 1) * sizeof *k);
+        double cx[8] = {0}, cz[8] = {0}, cn[8] = {0};
+        CHECK(k != NULL && nobj <= 8);
+        if (!k || nobj > 8)
+            return;
+        for (int i = 0; i < l->count; i++) {
+            int o = l->pts[i].polygon[0] >= 0 ? l->pts[i].object : -1;
+            if (o >= 0 && o < nobj)
+                cx[o] += l->pts[i].x, cz[o] += l->pts[i].z, cn[o]++;
+        }
+        for (int i = 0; i < l->count; i++) {
+            const sp_emitter *e = &l->pts[i];
+            int o = e->polygon[0] >= 0 && e->object >= 0 && e->object < nobj ? e->object : nobj;
+            double a = o < nobj ? atan2(e->z - cz[o] / cn[o], e->x - cx[o] / cn[o]) : i;
+            k[i] = (keyed_pt){o, a, *e};
+        }
+        qsort(k, (size_t)l->count, sizeof *k, cmp_keyed);
+        for (int i = 0; i < l->count; i++)
+            l->pts[i] = k[i].e;
+        free(k);
+    }
+}
+
 /* Finely tessellated overlapping objects (hundreds of masks per scanplane,
  * many per mm of contour): the walk hands whole small nodes to the points
  * as candidate blocks (EMIT_K in occlude_fast.c), which then hold the
  * points' own masks, chain ends and masks that are not case 2 for every
- * point.  Some lines are cut to one point or none.  Fast == all-pairs. */
+ * point.  Some lines are cut to one point or none.  In input order (dense
+ * points come contour by contour: grouped along it) and shuffled (grouped
+ * along the Morton order).  Fast == all-pairs. */
 TEST(fine_meshes_candidate_blocks)
 {
     sp_context ctx;
@@ -611,7 +661,8 @@ TEST(fine_meshes_candidate_blocks)
     for (int j = 0; j < ms.nlines; j++)
         nm += (size_t)ms.lines[j].count;
     CHECK(nm > 250 * 16); /* hundreds of masks per scanplane */
-    dense_points(&ctx, &d, m, 4, &ms, 25, 8, &s, &pts);
+    dense_points(&ctx, &d, m, 4, &ms, 50, 8, &s, &pts);
+    contour_order(&pts, 4);
     for (int j = 0; j < pts.nlines; j++) /* a single point, or none */
         if (j % 5 == 1 && pts.lines[j].count > 1)
             pts.lines[j].count = 1;
@@ -620,6 +671,18 @@ TEST(fine_meshes_candidate_blocks)
     fast_equals_all_pairs(&d, &pts, &ms, 0, "fine meshes", &out);
     sp_pointset_free(&out);
     fast_equals_all_pairs(&d, &pts, &ms, 1, "fine meshes", &out);
+    sp_pointset_free(&out);
+    /* shuffled: the input order is no longer coherent, and the points are
+     * grouped along the Morton order instead (occlude_fast.c) */
+    for (int j = 0; j < pts.nlines; j++)
+        for (int i = pts.lines[j].count - 1; i > 0; i--) {
+            int k = (int)((i + 1) * sp_test_rand(&s));
+            k = k > i ? i : k;
+            sp_emitter t = pts.lines[j].pts[i];
+            pts.lines[j].pts[i] = pts.lines[j].pts[k];
+            pts.lines[j].pts[k] = t;
+        }
+    fast_equals_all_pairs(&d, &pts, &ms, 0, "fine meshes shuffled", &out);
     sp_pointset_free(&out);
     sp_pointset_free(&pts);
     sp_maskset_free(&ms);
