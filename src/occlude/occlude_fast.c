@@ -182,8 +182,6 @@ typedef struct thread_ws {
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
-    unsigned long long *bits; /* sort_positions' bitmap */
-    int cap_bits;
     sp_extent_list ug, occ, vis, tmp, gaps, common;
     sp_extent *rb; /* regions of this thread's points, this line */
     size_t rn, rcap;
@@ -196,6 +194,9 @@ typedef struct grp_ctx {
     double rx[4], rz[4];       /* a rectangle along the group holding
                                   them (padded), for tight leaf bounds  */
     double rz1;                /* its greatest z                       */
+    double rcx, rcz, rux, ruz, rhu, rhv; /* the same rectangle as centre,
+                                  unit axis u (v = u turned by +90 deg)
+                                  and half-extents along u and v       */
     double w0, w1;             /* window on the hologram line         */
     const int *own;            /* sorted positions of own masks        */
     int nown;
@@ -498,6 +499,11 @@ static void group_rectangle(const line_ws *L, const occ_grp *g, grp_ctx *gc)
     double m = 1e-9 + 1e-12 * (fabs(pa->px) + fabs(pa->pz)); /* rounding of u, v */
     u0 -= m, u1 += m, v0 -= m, v1 += m;
     double us[2] = {u0, u1}, vs[2] = {v0, v1};
+    double uc = 0.5 * (u0 + u1), vc = 0.5 * (v0 + v1);
+    gc->rcx = pa->px + uc * ux - vc * uz;
+    gc->rcz = pa->pz + uc * uz + vc * ux;
+    gc->rux = ux, gc->ruz = uz;
+    gc->rhu = 0.5 * (u1 - u0), gc->rhv = 0.5 * (v1 - v0);
     gc->rz1 = -HUGE_VAL;
     for (int k = 0; k < 4; k++) {
         double u = us[k & 1], v = vs[k >> 1];
@@ -696,37 +702,34 @@ static int grow_cands(thread_ws *w, int n)
     return 0;
 }
 
-/* Sorts the distinct positions c[0..n-1] (< ntree) ascending through a
- * bitmap of the tree's positions: O(ntree/64 + n), where an insertion sort
- * of a group's few dozen candidates costs more. */
-static sp_status sort_positions(int *c, int n, int ntree, thread_ws *w)
+static int cmp_cand(const void *pa, const void *pb)
 {
-    int nw = (ntree + 63) / 64;
-    if (nw > w->cap_bits) {
-        int cap = w->cap_bits ? w->cap_bits : 16;
-        while (cap < nw)
-            cap *= 2;
-        if (!OCC_GROW(w->bits, cap))
-            return SP_ERR_NOMEM;
-        w->cap_bits = cap;
-    }
-    memset(w->bits, 0, (size_t)nw * sizeof *w->bits);
-    for (int k = 0; k < n; k++)
-        w->bits[c[k] >> 6] |= 1ULL << (c[k] & 63);
-    int m = 0;
-    for (int q = 0; q < nw; q++)
-        for (unsigned long long b = w->bits[q]; b; b &= b - 1)
-            c[m++] = 64 * q + __builtin_ctzll(b);
-    return SP_OK;
+    const occ_cand *a = pa, *b = pb;
+    return (a->pos > b->pos) - (a->pos < b->pos);
 }
 
-/* w->cand (distinct positions, any order) sorted and cut into w->run:
- * maximal runs of consecutive positions linked in one chain (tree.link). */
+/* Sorts the candidate blocks c[0..n-1] (disjoint ranges of positions) by
+ * position: a group has a handful (insertion sort), rarely many. */
+static void sort_cands(occ_cand *c, int n)
+{
+    if (n > 64) {
+        qsort(c, (size_t)n, sizeof *c, cmp_cand);
+        return;
+    }
+    for (int i = 1; i < n; i++) {
+        occ_cand x = c[i];
+        int k = i;
+        for (; k > 0 && c[k - 1].pos > x.pos; k--)
+            c[k] = c[k - 1];
+        c[k] = x;
+    }
+}
+
+/* w->cand (ascending positions) cut into w->run: maximal runs of
+ * consecutive positions linked in one chain (tree.link). */
 static sp_status make_runs(const occ_tree *t, thread_ws *w)
 {
     int n = w->ncand, *c = w->cand;
-    if (n > 16 ? sort_positions(c, n, t->ntree, w) : (sort_ints(c, n), 0))
-        return SP_ERR_NOMEM;
     if (n > w->cap_run) {
         int cap = w->cap_run ? w->cap_run : 64;
         while (cap < n)
@@ -762,26 +765,22 @@ static int holds_own_range(const grp_ctx *g, int lo, int hi)
 
 /* 1 when mask m is case 2 of occ_shadow_len for every point of the group's
  * rectangle: wholly in front of it, at z <= 0, long enough, and its line
- * passes nowhere near it.  The collinear test's cross product is affine in
- * P, so over the rectangle it lies between its corner values; the margin
- * covers the rounding of those evaluations and of the per-point one. */
+ * passes nowhere near it.  The collinear test's cross product c(P) is
+ * affine in P, so over the rectangle it lies within its value at the
+ * centre plus or minus its gradient's components along the axes times the
+ * half-extents; the margin covers the rounding of these evaluations and of
+ * the per-point one (scale bounds the terms' magnitudes). */
 static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
 {
     double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
     if (!(az > g->rz1 && bz > g->rz1 && az <= 0 && bz <= 0 && len > g->eps))
         return 0;
-    double c[4], sc[4]; /* independent lanes: the compiler vectorises them */
-    for (int k = 0; k < 4; k++) {
-        double dz = g->rz[k] - az, dx = g->rx[k] - ax;
-        c[k] = (bx - ax) * dz - (bz - az) * dx;
-        sc[k] = fabs(bx - ax) * fabs(dz) + fabs(bz - az) * fabs(dx);
-    }
-    double cmin = dmin(dmin(c[0], c[1]), dmin(c[2], c[3]));
-    double cmax = dmax(dmax(c[0], c[1]), dmax(c[2], c[3]));
-    double scale = dmax(dmax(sc[0], sc[1]), dmax(sc[2], sc[3]));
-    /* one sign at all four corners, and away from zero by the margin */
-    double near = cmin > 0 ? cmin : cmax < 0 ? -cmax : 0;
-    return near > 2 * g->eps * len + 1e-12 * scale;
+    double ex = bx - ax, ez = bz - az, dx = g->rcx - ax, dz = g->rcz - az;
+    double c = ex * dz - ez * dx;
+    double var = g->rhu * fabs(ex * g->ruz - ez * g->rux) + g->rhv * fabs(ex * g->rux + ez * g->ruz);
+    double r = g->rhu + g->rhv;
+    double scale = fabs(ex) * (fabs(dz) + r) + fabs(ez) * (fabs(dx) + r);
+    return fabs(c) - var > 2 * g->eps * len + 1e-12 * scale;
 }
 
 /* Lists the vertices of run r (consecutive chain masks) in chain order at
@@ -914,12 +913,13 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         w->stack[sp++] = 2 * n->child[1 - near] + agg;
         w->stack[sp++] = 2 * n->child[near] + agg;
     }
-    /* Candidates whose bound the later aggregates cover add nothing (the
-     * rest stay in walk order: nearer the hologram first). */
+    /* Candidates whose bound the later aggregates cover add nothing; the
+     * rest, sorted by position, become the group's runs. */
     int k = 0;
     for (int q = 0; q < w->ncand; q++)
         if (!occ_contains(&w->ug, w->cb[q].s0, w->cb[q].s1))
             w->cb[k++] = w->cb[q];
+    sort_cands(w->cb, k);
     int n = 0;
     for (int q = 0; q < k; q++)
         n += w->cb[q].cnt;
@@ -1356,7 +1356,6 @@ static void thread_ws_free(thread_ws *w)
     free(w->cb);
     free(w->sh);
     free(w->own);
-    free(w->bits);
     free(w->rb);
     sp_extents_free(&w->ug);
     sp_extents_free(&w->occ);
@@ -1371,7 +1370,7 @@ static size_t thread_ws_bytes(const thread_ws *w)
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
                (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
-               3 * (size_t)w->cap_v * sizeof(double) + (size_t)w->cap_bits * 8 +
+               3 * (size_t)w->cap_v * sizeof(double) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
