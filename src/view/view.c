@@ -127,22 +127,37 @@ static void choose_columns(const sp_display *d, const sp_view_opts *o, spv_geom 
     }
 }
 
-/* Smallest even n >= v whose only prime factors are 2, 3 and 5 (FFTW is
- * fast on those; a length with a large prime factor was 5x slower). */
+/* Whether n >= 1 has no prime factor above 5. */
+static int is_smooth(long n)
+{
+    if (n < 1)
+        return 0;
+    while (n % 2 == 0)
+        n /= 2;
+    while (n % 3 == 0)
+        n /= 3;
+    while (n % 5 == 0)
+        n /= 5;
+    return n == 1;
+}
+
+/* Smallest n >= v (n >= 1) with no prime factor above 5 (FFTW is fast on
+ * those; a length with a large prime factor was 5x slower). */
+long spv_smooth(double v)
+{
+    long n = v < 1 ? 1 : (long)ceil(v);
+    while (!is_smooth(n))
+        n++;
+    return n;
+}
+
+/* The same, even. */
 int spv_smooth_even(double v)
 {
     long n = 2 * (long)ceil(0.5 * v);
-    for (;; n += 2) {
-        long r = n;
-        while (r % 2 == 0)
-            r /= 2;
-        while (r % 3 == 0)
-            r /= 3;
-        while (r % 5 == 0)
-            r /= 5;
-        if (r == 1)
-            return (int)n;
-    }
+    while (!is_smooth(n))
+        n += 2;
+    return (int)n;
 }
 
 /* Plane-wave band reaching the pupil: padded length M and band bins. */
@@ -184,21 +199,6 @@ static double pupil_step_limit(const spv_geom *g)
     return fmin(0.5 / f_max, g->pupil / 32.0);
 }
 
-/* Smallest k >= v with no prime factor above 5. */
-static long smooth_long(double v)
-{
-    for (long n = v < 1 ? 1 : (long)ceil(v);; n++) {
-        long r = n;
-        while (r % 2 == 0)
-            r /= 2;
-        while (r % 3 == 0)
-            r /= 3;
-        while (r % 5 == 0)
-            r /= 5;
-        if (r == 1)
-            return n;
-    }
-}
 
 /* The pupil FFT length Q >= qmin, as qk ql: ql a power of two, qk 2-3-5
  * smooth (so Q is too, for the direct path's full FFT).  The fast path
@@ -214,12 +214,12 @@ static void pupil_length(const spv_geom *g, double qmin, int *qk, int *ql)
 {
     double p_est = g->pupil * qmin / (g->M * g->pitch) + 1.0;
     double best = INFINITY;
-    *qk = (int)fmin(smooth_long(0.5 * qmin), 1 << 28); /* if none fits: refused later */
+    *qk = (int)fmin(spv_smooth(0.5 * qmin), 1 << 28); /* if none fits: refused later */
     *ql = 2;
     for (long l = 2; l <= 2.0 * qmin; l *= 2) {
         if (l < 0.25 * p_est && 2 * l <= qmin)
             continue;
-        long k = smooth_long(qmin / (double)l);
+        long k = spv_smooth(qmin / (double)l);
         double cost = (l >= 2048 ? 3.0 : 2.0) * (double)(k * l) + (double)k * p_est;
         if (k * l >= (1L << 28) || cost >= best)
             continue;

@@ -90,28 +90,13 @@
 /* The per-line loops (band products, twiddled sums, the convolution's
  * products) and the kernel's phases are SPV_CLONES (view_internal.h). */
 
-/* Smallest n >= v (n >= 1) with no prime factor above 5. */
-static int smooth_int(double v)
-{
-    for (long n = v < 1 ? 1 : (long)ceil(v);; n++) {
-        long r = n;
-        while (r % 2 == 0)
-            r /= 2;
-        while (r % 3 == 0)
-            r /= 3;
-        while (r % 5 == 0)
-            r /= 5;
-        if (r == 1)
-            return (int)n;
-    }
-}
 
 /* The convolution length Fp >= n: the next power of two unless it is
  * more than 1.5 times the next 2-3-5 smooth length (FFTW took 7.4 us for
  * 10 single-precision DFTs of 1024 points, 12.2 us for 864). */
 static int fold_length(double n)
 {
-    int smooth = smooth_int(n);
+    int smooth = (int)spv_smooth(n);
     long p2 = 1;
     while (p2 < smooth)
         p2 *= 2;

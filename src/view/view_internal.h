@@ -57,7 +57,9 @@ sp_status spv_geom_init(sp_context *ctx, const sp_display *d, const sp_view_opts
                         spv_geom *g);
 double spv_column_x(const spv_geom *g, int c);
 
-/* Smallest even n >= v with no prime factor above 5 (fast FFT lengths). */
+/* Smallest n >= v (n >= 1), and smallest even n >= v, with no prime factor
+ * above 5 (fast FFT lengths). */
+long spv_smooth(double v);
 int spv_smooth_even(double v);
 
 typedef struct spv_plan spv_plan;
