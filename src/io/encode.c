@@ -148,6 +148,24 @@ static int percentile(const float *v, size_t n, double q, size_t *hist, int thre
     return 0;
 }
 
+size_t sp_enc_scan_range(const float *v, size_t count, int threads, float *mnp, float *mxp)
+{
+    float mn = v[0], mx = v[0];
+    size_t bad = count; /* the first non-finite sample, count when none */
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : mn, bad) \
+    reduction(max : mx)
+    for (size_t i = 0; i < count; i++) {
+        float x = v[i];
+        if (!isfinite(x))
+            bad = i < bad ? i : bad;
+        mn = x < mn ? x : mn;
+        mx = x > mx ? x : mx;
+    }
+    *mnp = mn;
+    *mxp = mx;
+    return bad;
+}
+
 sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
                           double clip_percentile, double *lo, double *hi)
 {
@@ -157,17 +175,8 @@ sp_status sp_encode_range(sp_context *ctx, const float *frame, size_t n,
         return sp_fail(ctx, SP_ERR_INVALID, "clip percentile must be in [0, 50), got %g",
                        clip_percentile);
     int threads = sp_context_threads(ctx);
-    float mn = frame[0], mx = frame[0];
-    size_t bad = n; /* the first non-finite sample, n when none */
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : mn, bad) \
-    reduction(max : mx)
-    for (size_t i = 0; i < n; i++) {
-        float v = frame[i];
-        if (!isfinite(v))
-            bad = i < bad ? i : bad;
-        mn = v < mn ? v : mn;
-        mx = v > mx ? v : mx;
-    }
+    float mn, mx;
+    size_t bad = sp_enc_scan_range(frame, n, threads, &mn, &mx);
     if (bad < n)
         return sp_fail(ctx, SP_ERR_RANGE, "encode: sample %zu of the frame is not finite", bad);
     if (clip_percentile == 0) {

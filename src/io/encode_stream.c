@@ -131,26 +131,6 @@ sp_status sp_encode_stream_open(sp_context *ctx, const sp_display *d, const sp_e
     return SP_OK;
 }
 
-/* Minimum, maximum and the first non-finite sample (count when none) of
- * v[0..count-1]: sp_encode_range's loop. */
-static size_t scan_range(const float *v, size_t count, int threads, float *mnp, float *mxp)
-{
-    float mn = v[0], mx = v[0];
-    size_t bad = count;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : mn, bad) \
-    reduction(max : mx)
-    for (size_t i = 0; i < count; i++) {
-        float x = v[i];
-        if (!isfinite(x))
-            bad = i < bad ? i : bad;
-        mn = x < mn ? x : mn;
-        mx = x > mx ? x : mx;
-    }
-    *mnp = mn;
-    *mxp = mx;
-    return bad;
-}
-
 static sp_status add_histogram(sp_encode_stream *es, const float *v, size_t count, int shift,
                                uint32_t top, size_t *into)
 {
@@ -189,7 +169,7 @@ sp_status sp_encode_stream_put(sp_encode_stream *es, int j0, int nrows, const fl
                        j0 + nrows - 1, es->next, es->d.scanplanes);
     size_t count = (size_t)nrows * row_floats(es);
     float mn, mx;
-    size_t bad = scan_range(rows, count, sp_context_threads(es->ctx), &mn, &mx);
+    size_t bad = sp_enc_scan_range(rows, count, sp_context_threads(es->ctx), &mn, &mx);
     if (bad < count)
         return sp_fail(es->ctx, SP_ERR_RANGE, "encode: sample %zu of the frame is not finite",
                        (size_t)j0 * row_floats(es) + bad);

@@ -29,6 +29,9 @@ float sp_enc_key_value(uint32_t key);
 int sp_enc_histogram(const float *v, size_t n, int shift, uint32_t top, size_t *hist,
                      int threads);
 uint32_t sp_enc_find_bucket(const size_t *hist, size_t *k);
+/* Minimum, maximum and the first non-finite sample (count when none) of
+ * v[0..count-1], count >= 1 (sp_encode_range and the streamed encoder). */
+size_t sp_enc_scan_range(const float *v, size_t count, int threads, float *mnp, float *mxp);
 /* The tEXt chunks of a fringe PNG (keys[i] = values[i], n of them). */
 typedef struct sp_enc_text {
     int n;
