@@ -86,6 +86,7 @@ static int parse_buffer(const char *path, char *text, size_t len, struct fy_docu
     memset(&cfg, 0, sizeof cfg);
     cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
     cfg.diag = diag;
+    cfg.userdata = text; /* the input, for sp_yaml_scalar's quoted scalars */
     /* the document takes the buffer (freed with it, or by the parser when
      * building fails) */
     *doc = fy_document_build_from_malloc_string(&cfg, text, len);
@@ -259,6 +260,87 @@ sp_status sp_yaml_load(sp_context *ctx, const char *path, struct fy_document **d
     return s;
 }
 
+/* Whether c is YAML white space (inside a line). */
+static int is_white(char c) { return c == ' ' || c == '\t'; }
+
+/* Append raw[0..n) to out with '' read as ' ; -1 when out is full. */
+static int append_unquoted(const char *raw, size_t n, char *out, size_t size, size_t *at)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (raw[i] == '\'' && i + 1 < n && raw[i + 1] == '\'')
+            i++;
+        if (*at + 1 >= size)
+            return -1;
+        out[(*at)++] = raw[i];
+    }
+    return 0;
+}
+
+/* The content of a single-quoted scalar, raw[0..n) between its quotes,
+ * unescaped (YAML 1.2, 7.3.2): '' is a quote; a line break with the white
+ * space around it folds to one space, or to k line feeds when k empty
+ * lines follow it. */
+static int unquote_single(const char *raw, size_t n, char *out, size_t size, size_t *len)
+{
+    size_t at = 0, i = 0;
+    while (i <= n) {
+        size_t end = i; /* the line raw[i..end) */
+        while (end < n && raw[end] != '\n' && raw[end] != '\r')
+            end++;
+        size_t lo = i, hi = end;
+        if (i > 0)
+            while (lo < hi && is_white(raw[lo]))
+                lo++;
+        if (end < n)
+            while (hi > lo && is_white(raw[hi - 1]))
+                hi--;
+        if (append_unquoted(raw + lo, hi - lo, out, size, &at))
+            return -1;
+        if (end >= n)
+            break;
+        int empty = 0; /* line breaks of the empty lines after this one */
+        for (i = end;;) {
+            i += raw[i] == '\r' && i + 1 < n && raw[i + 1] == '\n' ? 2 : 1;
+            size_t j = i;
+            while (j < n && is_white(raw[j]))
+                j++;
+            if (j >= n || (raw[j] != '\n' && raw[j] != '\r'))
+                break;
+            empty++;
+            i = j;
+        }
+        for (int k = 0; k < (empty ? empty : 1); k++) {
+            if (at + 1 >= size)
+                return -1;
+            out[at++] = empty ? '\n' : ' ';
+        }
+    }
+    out[at] = '\0';
+    *len = at;
+    return 0;
+}
+
+const char *sp_yaml_scalar(struct fy_node *n, char *buf, size_t size, size_t *len)
+{
+    *len = 0;
+    if (!n || !fy_node_is_scalar(n))
+        return NULL;
+    struct fy_token *t = fy_node_get_scalar_token(n);
+    const struct fy_parse_cfg *cfg = fy_document_get_cfg(fy_node_document(n));
+    const char *input = cfg ? cfg->userdata : NULL;
+    const struct fy_mark *a = t ? fy_token_start_mark(t) : NULL;
+    const struct fy_mark *b = t ? fy_token_end_mark(t) : NULL;
+    if (fy_node_get_style(n) == FYNS_SINGLE_QUOTED && input && a && b &&
+        b->input_pos >= a->input_pos) {
+        const char *raw = input + a->input_pos;
+        size_t rn = b->input_pos - a->input_pos;
+        for (size_t i = 0; i + 1 < rn; i++)
+            if (raw[i] == '\'' && raw[i + 1] == '\'')
+                return size > 0 && !unquote_single(raw, rn, buf, size, len) ? buf : NULL;
+    }
+    return fy_node_get_scalar(n, len);
+}
+
 struct fy_node *sp_yaml_lookup(struct fy_node *map, const char *key)
 {
     if (!map || !fy_node_is_mapping(map))
@@ -267,9 +349,9 @@ struct fy_node *sp_yaml_lookup(struct fy_node *map, const char *key)
     void *it = NULL;
     struct fy_node_pair *p;
     while ((p = fy_node_mapping_iterate(map, &it))) {
-        struct fy_node *k = fy_node_pair_key(p);
+        char buf[256];
         size_t len = 0;
-        const char *t = k && fy_node_is_scalar(k) ? fy_node_get_scalar(k, &len) : NULL;
+        const char *t = sp_yaml_scalar(fy_node_pair_key(p), buf, sizeof buf, &len);
         if (t && len == klen && !memcmp(t, key, len))
             return fy_node_pair_value(p);
     }
@@ -324,11 +406,11 @@ sp_status sp_yaml_text(sp_context *ctx, const char *path, struct fy_node *n,
         return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n,
                             "'%s' must be a single value", what);
     size_t len = 0;
-    const char *s = fy_node_get_scalar(n, &len);
+    const char *s = sp_yaml_scalar(n, buf, size, &len);
     if (!s || len + 1 > size)
         return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n,
                             "'%s' value is too long", what);
-    memcpy(buf, s, len);
+    memmove(buf, s, len);
     buf[len] = '\0';
     return SP_OK;
 }
@@ -341,8 +423,9 @@ sp_status sp_yaml_plain(sp_context *ctx, const char *path, struct fy_node *n,
     enum fy_node_style st = fy_node_get_style(n);
     if (st == FYNS_PLAIN)
         return SP_OK;
+    char buf[64];
     size_t len = 0;
-    const char *t = fy_node_get_scalar(n, &len);
+    const char *t = sp_yaml_scalar(n, buf, sizeof buf, &len);
     return sp_yaml_fail(ctx, SP_ERR_PARSE, path, n,
                         "'%s' must be %s, not the %s \"%.*s%s\" (write it without quotes)",
                         what, type,
@@ -403,14 +486,13 @@ sp_status sp_yaml_doubles(sp_context *ctx, const char *path, struct fy_node *n,
 
 const char *sp_yaml_key(struct fy_node_pair *p, char *buf, size_t size)
 {
-    struct fy_node *k = fy_node_pair_key(p);
     size_t len = 0;
-    const char *s = (k && fy_node_is_scalar(k)) ? fy_node_get_scalar(k, &len) : NULL;
+    const char *s = sp_yaml_scalar(fy_node_pair_key(p), buf, size, &len);
     if (!s || len + 1 > size) {
         buf[0] = '\0';
         return buf;
     }
-    memcpy(buf, s, len);
+    memmove(buf, s, len);
     buf[len] = '\0';
     return buf;
 }

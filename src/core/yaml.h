@@ -73,6 +73,14 @@ sp_status sp_yaml_unknown_value(sp_context *ctx, const char *path,
                                 struct fy_node *n, const char *what,
                                 const char *value, const char *const *allowed);
 
+/* The text of scalar n: NULL when n is not a scalar; else a pointer to it
+ * (libfyaml's, valid with the document, or buf) and its length in *len.
+ * A single-quoted scalar with '' escapes is unescaped here into buf (NUL-
+ * terminated; NULL when it does not fit in size bytes): libfyaml 0.7.12
+ * leaks a buffer of its atom iterator when it formats one
+ * (docs/robustness.md).  Every scalar's text is read through this. */
+const char *sp_yaml_scalar(struct fy_node *n, char *buf, size_t size, size_t *len);
+
 /* The key text of a mapping pair ("" if not a scalar). */
 const char *sp_yaml_key(struct fy_node_pair *p, char *buf, size_t size);
 

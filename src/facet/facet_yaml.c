@@ -26,7 +26,7 @@
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
 {
-    return map ? fy_node_mapping_lookup_by_string(map, key, -1) : NULL;
+    return sp_yaml_lookup(map, key);
 }
 
 static sp_status need_mapping(sp_context *ctx, const char *path, struct fy_node *n,

@@ -648,7 +648,13 @@ static sp_status read_sidecar(sp_context *ctx, const char *path, sp_display *d,
     struct fy_node *fmt = root && fy_node_is_mapping(root)
                               ? sp_yaml_lookup(root, "format")
                               : NULL;
-    const char *fs = fmt && fy_node_is_scalar(fmt) ? fy_node_get_scalar0(fmt) : NULL;
+    /* the format's text, NUL-terminated and cut to 63 bytes (longer than
+     * any format name: it stays a mismatch); NULL when not a scalar */
+    char fbuf[64], ftmp[64];
+    size_t flen = 0;
+    const char *ft = sp_yaml_scalar(fmt, ftmp, sizeof ftmp, &flen);
+    const char *fs = fmt && fy_node_is_scalar(fmt) ? fbuf : NULL;
+    snprintf(fbuf, sizeof fbuf, "%.*s", ft ? (int)(flen < 63 ? flen : 63) : 0, ft ? ft : "");
     struct fy_node *files = root && fy_node_is_mapping(root)
                                 ? sp_yaml_lookup(root, "files")
                                 : NULL;

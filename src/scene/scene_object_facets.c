@@ -9,7 +9,7 @@
 sp_status sp_scene_object_facets(sp_context *ctx, const char *path,
                                  struct fy_node *object, sp_object *o)
 {
-    struct fy_node *n = fy_node_mapping_lookup_by_string(object, "facets", -1);
+    struct fy_node *n = sp_yaml_lookup(object, "facets");
     sp_facet_dist_default(&o->facets);
     if (!n)
         return SP_OK;

@@ -12,21 +12,21 @@
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
 {
-    return map ? fy_node_mapping_lookup_by_string(map, key, -1) : NULL;
+    return sp_yaml_lookup(map, key);
 }
 
 static void record_source(struct fy_node *model, sp_object *o)
 {
-    char buf[240];
+    char buf[240], text[256];
     size_t len = 0;
     const char *t;
     o->source[0] = '\0';
-    if (model && fy_node_is_scalar(model) && (t = fy_node_get_scalar(model, &len))) {
+    if ((t = sp_yaml_scalar(model, text, sizeof text, &len))) {
         snprintf(o->source, sizeof o->source, "%.*s", (int)(len < 250 ? len : 250), t);
         return;
     }
     struct fy_node *sh = lookup(model, "shape");
-    if (sh && fy_node_is_scalar(sh) && (t = fy_node_get_scalar(sh, &len))) {
+    if ((t = sp_yaml_scalar(sh, text, sizeof text, &len))) {
         snprintf(buf, sizeof buf, "%.*s", (int)(len < 200 ? len : 200), t);
         snprintf(o->source, sizeof o->source, "shape %s", buf);
     }

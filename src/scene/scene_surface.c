@@ -74,7 +74,7 @@ static sp_status parse_bool(sp_context *ctx, const char *path, struct fy_node *n
 
 static struct fy_node *lookup(struct fy_node *map, const char *key)
 {
-    return fy_node_mapping_lookup_by_string(map, key, -1);
+    return sp_yaml_lookup(map, key);
 }
 
 static sp_status parse_numbers(sp_context *ctx, const char *path, struct fy_node *map,
