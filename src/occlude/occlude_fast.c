@@ -100,9 +100,11 @@
 #endif
 
 #ifndef GROUP_MAX
-#define GROUP_MAX 64
+#define GROUP_MAX 96
 #endif
-enum { GROUP_POLYS = 16 };
+#ifndef GROUP_POLYS
+#define GROUP_POLYS 16 /* own polygons of a group at most */
+#endif
 /* A node of at most EMIT_K masks that the walk cannot skip hands all its
  * masks to the points as candidates instead of being walked further: near
  * the leaves a node costs the walk more than a few more candidate masks
@@ -115,7 +117,7 @@ enum { GROUP_POLYS = 16 };
 #define COHERENT_POINTS 8 /* input order kept when its groups average this many */
 #endif /* components of a point's union kept unsorted */
 #ifndef GROUP_SIZE_MM
-#define GROUP_SIZE_MM 0.5
+#define GROUP_SIZE_MM 0.7
 #endif
 
 /* A usable point of the line: its source, its visibility span, and the part

@@ -142,6 +142,11 @@ static sp_status reserve(occ_tree *t, int n)
     return SP_OK;
 }
 
+/* fmin / fmax without the library call: no NaN reaches the tree (a mask
+ * with a non-finite coordinate is wild, kept out of it). */
+static inline double tmin(double a, double b) { return a < b ? a : b; }
+static inline double tmax(double a, double b) { return a > b ? a : b; }
+
 /* The length as sp_mask_shadow computes it (same operations, same order). */
 static double mask_len(const sp_mask *m) { return occ_mask_len(m); }
 
@@ -234,8 +239,8 @@ static void item_centre(const sp_mask *m, const seq_rec *q, int count, item *it)
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
     for (int k = 0; k < count; k++) {
         const sp_mask *a = &m[q[k].mask];
-        x0 = fmin(x0, fmin(a->x0, a->x1)), x1 = fmax(x1, fmax(a->x0, a->x1));
-        z0 = fmin(z0, fmin(a->z0, a->z1)), z1 = fmax(z1, fmax(a->z0, a->z1));
+        x0 = tmin(x0, tmin(a->x0, a->x1)), x1 = tmax(x1, tmax(a->x0, a->x1));
+        z0 = tmin(z0, tmin(a->z0, a->z1)), z1 = tmax(z1, tmax(a->z0, a->z1));
     }
     it->cx = 0.5 * (x0 + x1);
     it->cz = 0.5 * (z0 + z1);
@@ -274,8 +279,8 @@ static int make_items(build_scratch *s, const sp_mask *m, int n)
 
 static void box_union(occ_node *n, const occ_node *a, const occ_node *b)
 {
-    n->x0 = fmin(a->x0, b->x0), n->x1 = fmax(a->x1, b->x1);
-    n->z0 = fmin(a->z0, b->z0), n->z1 = fmax(a->z1, b->z1);
+    n->x0 = tmin(a->x0, b->x0), n->x1 = tmax(a->x1, b->x1);
+    n->z0 = tmin(a->z0, b->z0), n->z1 = tmax(a->z1, b->z1);
 }
 
 static int new_leaf(occ_tree *t, const sp_mask *src, seq_rec q, int chain)
@@ -285,8 +290,8 @@ static int new_leaf(occ_tree *t, const sp_mask *src, seq_rec q, int chain)
     t->mask[pos] = *m;
     occ_node *n = &t->node[id];
     memset(n, 0, sizeof *n);
-    n->x0 = fmin(m->x0, m->x1), n->x1 = fmax(m->x0, m->x1);
-    n->z0 = fmin(m->z0, m->z1), n->z1 = fmax(m->z0, m->z1);
+    n->x0 = tmin(m->x0, m->x1), n->x1 = tmax(m->x0, m->x1);
+    n->z0 = tmin(m->z0, m->z1), n->z1 = tmax(m->z0, m->z1);
     n->lo = pos, n->hi = pos + 1;
     n->child[0] = n->child[1] = -1;
     n->chain = chain;
@@ -367,8 +372,8 @@ static int build_items(occ_tree *t, const sp_mask *src, const build_scratch *s, 
     }
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
     for (int k = a; k < b; k++) {
-        x0 = fmin(x0, it[k].cx), x1 = fmax(x1, it[k].cx);
-        z0 = fmin(z0, it[k].cz), z1 = fmax(z1, it[k].cz);
+        x0 = tmin(x0, it[k].cx), x1 = tmax(x1, it[k].cx);
+        z0 = tmin(z0, it[k].cz), z1 = tmax(z1, it[k].cz);
     }
     qsort(it + a, (size_t)(b - a), sizeof *it, x1 - x0 >= z1 - z0 ? cmp_cx : cmp_cz);
     int mid = a + (b - a) / 2;
