@@ -168,8 +168,6 @@ typedef struct occ_cand {
 typedef struct occ_run {
     int pos, cnt;
     int v0; /* fast runs (prepare_runs): vertices w->vx/vz[v0 .. v0+cnt]; else -1 */
-    int whole; /* not fast: 1 when worth trying as one run (run_shadow): at
-                  least two masks, none of the group's own */
 } occ_run;
 
 /* Per thread: reusable scratch. */
@@ -745,7 +743,7 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i, -1, 1};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1};
         i = k;
     }
     return SP_OK;
@@ -850,7 +848,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             next = -1;
             while (k < r->pos + r->cnt && (next = mask_fast(t, g, k, own)) == fast)
                 k++;
-            occ_run piece = {i, k - i, -1, k - i > 1 && !(own && holds_own_range(g, i, k))};
+            occ_run piece = {i, k - i, -1};
             if (fast)
                 run_vertices(t, &piece, w);
             w->run2[n++] = piece;
@@ -1069,34 +1067,6 @@ static int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo
     return s0 <= lo + tol && s1 >= hi - tol;
 }
 
-/* The union of the shadows of the run mask[pos .. pos+cnt-1] of one chain
- * (consecutive masks share an end bit for bit) from P, in one interval,
- * when every mask of it is case 2 of occ_shadow_len for P (both ends
- * strictly in front of P and at z <= 0, not collinear, not P's own): their
- * shadows [proj(A), proj(B)] abut at the shared ends, so their union is
- * [min, max] of the same projections, computed by the same operations as
- * occ_shadow_len, then clipped to [h0, h1] like each of them.  0 when the
- * run has another kind of mask (then each goes through occ_shadow_len), 1
- * with the interval in [*s0, *s1] (maybe empty: *s1 <= *s0). */
-static int run_shadow(const occ_tree *t, const sp_emitter *e, double px, double pz, int pos,
-                      int cnt, double h0, double h1, double eps, double *s0, double *s1)
-{
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    for (int i = pos; i < pos + cnt; i++) {
-        const sp_mask *m = &t->mask[i];
-        double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1, len = t->len[i];
-        if (!(az > pz && bz > pz && az <= 0 && bz <= 0 && len > eps) || occ_own_mask(e, m) ||
-            fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)
-            return 0;
-        double pa = occ_project(px, pz, ax, az), pb = occ_project(px, pz, bx, bz);
-        lo = dmin(lo, dmin(pa, pb));
-        hi = dmax(hi, dmax(pa, pb));
-    }
-    *s0 = lo < h0 ? h0 : lo;
-    *s1 = hi > h1 ? h1 : hi;
-    return 1;
-}
-
 /* The gaps occ_insert_input_gaps inserts for an emitter with one input
  * region (the same values, by the same comparisons), in gap[]; their
  * number, or -1 when e has none or several regions. */
@@ -1121,6 +1091,48 @@ static int input_gaps_one(const sp_emitter *e, double h0, double h1, sp_extent g
     if (x < h1)
         gap[n++] = (sp_extent){x, h1};
     return n;
+}
+
+/* Adds the shadows of the piece mask[pos .. pos+cnt-1] (consecutive masks
+ * of one chain, sharing their ends bit for bit) from point p to the union,
+ * each by the rules of occ_shadow_len, except that the shadows of
+ * consecutive case-2 masks (both ends strictly in front of p and at
+ * z <= 0, not collinear, not p's own) go in as one interval: they abut at
+ * the projections of their shared ends, so their union is [min, max] of
+ * the very projections occ_shadow_len computes, clipped to [h0, h1] like
+ * each of them.  *own counts p's own masks (skipped).  Returns 1 when p
+ * is hidden, 0 when not (yet), -1 when out of memory. */
+static int piece_shadows(const occ_tree *t, const sp_emitter *e, const occ_pt *p, int pos,
+                         int cnt, double h0, double h1, double eps, double tol, thread_ws *w,
+                         occ_union *u, int *own)
+{
+    double px = p->px, pz = p->pz, lo = HUGE_VAL, hi = -HUGE_VAL, s0, s1;
+    int hidden = 0;
+    for (int i = pos; i <= pos + cnt && !hidden; i++) {
+        const sp_mask *m = i < pos + cnt ? &t->mask[i] : NULL;
+        int skip = m && occ_own_mask(e, m);
+        *own += skip;
+        if (m && !skip) {
+            double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1, len = t->len[i];
+            if (az > pz && bz > pz && az <= 0 && bz <= 0 && len > eps &&
+                !(fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)) {
+                double pa = occ_project(px, pz, ax, az), pb = occ_project(px, pz, bx, bz);
+                lo = dmin(lo, dmin(pa, pb));
+                hi = dmax(hi, dmax(pa, pb));
+                continue; /* the case-2 stretch goes on */
+            }
+        }
+        if (lo <= hi) { /* the case-2 stretch ends here */
+            s0 = lo < h0 ? h0 : lo;
+            s1 = hi > h1 ? h1 : hi;
+            lo = HUGE_VAL, hi = -HUGE_VAL;
+            if (s1 > s0 && (hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol)))
+                break;
+        }
+        if (m && !skip && occ_shadow_len(px, pz, m, t->len[i], h0, h1, eps, &s0, &s1))
+            hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol);
+    }
+    return hidden;
 }
 
 /* Stages 5-7 for one point from the group's certain list and candidate
@@ -1176,13 +1188,14 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
                 return SP_ERR_NOMEM;
             continue;
         }
-        if (q < w->nrun && w->run[q].whole &&
-            run_shadow(t, e, p->px, p->pz, pos, cnt, h0, h1, eps, &s0, &s1)) {
-            if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
+        if (q < w->nrun) { /* consecutive masks of one chain */
+            int own = 0;
+            if ((hidden = piece_shadows(t, e, p, pos, cnt, h0, h1, eps, tol, w, &u, &own)) < 0)
                 return SP_ERR_NOMEM;
+            tests -= (size_t)own;
             continue;
         }
-        for (int i = pos; i < pos + cnt && !hidden; i++) { /* mask by mask */
+        for (int i = pos; i < pos + cnt && !hidden; i++) { /* wild: mask by mask */
             const sp_mask *m = &t->mask[i];
             if (occ_own_mask(e, m)) {
                 tests--;
