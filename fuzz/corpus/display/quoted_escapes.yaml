@@ -1,0 +1,7 @@
+display:
+  samples: ''''''''''''
+  ? 'fall''off'
+  : 'none'
+  falloff: 'in''verse
+    _r'
+  nyquist: {a: '''', ''''''''''''''': b}
