@@ -12,8 +12,8 @@
 # fuzz-work/TARGET/artifacts/.  Exit status non-zero on a finding.
 # Environment: SP_FUZZ_BUILD (build folder, default build-fuzz), SP_FUZZ_WORK
 # (default fuzz-work), CC (default clang-14), ASAN_OPTIONS (default below),
-# SP_FUZZ_NICE (default 19), LSAN_OPTIONS (default: fuzz/lsan-libfyaml.supp,
-# libfyaml's own leak; see that file).
+# SP_FUZZ_NICE (default 19), LSAN_OPTIONS (default none: every leak is a
+# finding, libfyaml's too).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${SP_FUZZ_BUILD:-build-fuzz}
@@ -57,7 +57,7 @@ run() {
   # after each fork of a new guarded worker (one per crash of a library)
   # every such page is copied on its first write, in both processes: half
   # the executions of the display harness (docs/robustness.md "Fuzzing")
-  LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan-libfyaml.supp} ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} SP_FUZZ_TMP=$scratch nice -n "${SP_FUZZ_NICE:-19}" "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 \
+  LSAN_OPTIONS=${LSAN_OPTIONS:-} ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} SP_FUZZ_TMP=$scratch nice -n "${SP_FUZZ_NICE:-19}" "$B/fuzz_$t" -max_total_time="$secs" -timeout=60 \
     -rss_limit_mb=4096 -malloc_limit_mb=1048576 -dict="fuzz/dict/$t.dict" \
     -artifact_prefix="$W/$t/artifacts/" -print_final_stats=1 "$@" "$corpus" \
     "fuzz/corpus/$t" $(extra_seeds "$t") || rc=$?
