@@ -85,7 +85,12 @@ static int off_keyword(const char *t, size_t n)
 static model_format detect(const char *head, size_t n, const char *path, uint64_t size)
 {
     const char *e = ext_of(path);
-    if (n >= 4 && !memcmp(head, "ply", 3) && (head[3] == '\n' || head[3] == '\r'))
+    /* Assimp's PLY importer takes a .ply file whose first three bytes are
+     * "ply" in any case, whatever follows on that line (a first line of
+     * "ply" and garbage without end_header kept it busy for minutes), and
+     * a file of any name beginning with the line "ply" */
+    int magic = n >= 3 && !strncasecmp(head, "ply", 3);
+    if (magic && (!strcasecmp(e, "ply") || (n >= 4 && (head[3] == '\n' || head[3] == '\r'))))
         return FMT_PLY;
     size_t i = 0, j;
     while (i < n && isspace((unsigned char)head[i]))

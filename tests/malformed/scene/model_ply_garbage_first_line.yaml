@@ -1,0 +1,2 @@
+objects:
+  - model: ../models/ply_garbage_first_line.ply
