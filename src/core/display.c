@@ -459,16 +459,6 @@ void sp_display_extent(const sp_display *d, double *x_lo, double *x_hi)
     *x_lo = -*x_hi;
 }
 
-/* x on the line at which the direction from (x0, z0) has sine s; q =
- * sqrt(1 - s^2), the same for every point, so computed once per band. */
-static double x_at_sine(double x0, double z0, double s, double q)
-{
-    if (s <= -1.0)
-        return -HUGE_VAL;
-    if (s >= 1.0)
-        return HUGE_VAL;
-    return x0 + fabs(z0) * s / q;
-}
 
 sp_nyquist_band sp_nyquist_band_of(const sp_display *d)
 {
@@ -480,15 +470,6 @@ sp_nyquist_band sp_nyquist_band_of(const sp_display *d)
     return b;
 }
 
-int sp_nyquist_interval_in(const sp_nyquist_band *b, double x0, double z0, double *x_lo,
-                           double *x_hi)
-{
-    if (!b->ok)
-        return 0;
-    *x_lo = x_at_sine(x0, z0, b->s_lo, b->q_lo);
-    *x_hi = x_at_sine(x0, z0, b->s_hi, b->q_hi);
-    return 1;
-}
 
 int sp_nyquist_interval(const sp_display *d, double x0, double z0,
                         double *x_lo, double *x_hi)

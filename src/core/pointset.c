@@ -157,33 +157,8 @@ size_t sp_pointset_count(const sp_pointset *ps)
     return n;
 }
 
-/*
- * A facet contributes only where the local fringe frequency of every part of
- * it is inside the band.  A point (x0, z0) of it has the interval
- * [x0 + |z0| T_lo, x0 + |z0| T_hi] with T = s / sqrt(1 - s^2) at the band's
- * ends (sp_nyquist_interval); along the facet x0 and |z0| are linear in the
- * parameter t (z < 0 all along), so both ends of the interval are linear in
- * t and the intersection over t in [0, 1] is the intersection of the two
- * ends' intervals (docs/facet.md).
- */
-int sp_emitter_range_in(const sp_nyquist_band *band, double h0, double h1,
-                        const sp_emitter *e, double *x_lo, double *x_hi)
-{
-    double a, b;
-    if (!(e->z < 0) || !sp_nyquist_interval_in(band, e->x, e->z, &a, &b))
-        return 0;
-    if (e->kind == SP_EMIT_FACET) {
-        double a2, b2;
-        if (!(e->z2 < 0) || !sp_nyquist_interval_in(band, e->x2, e->z2, &a2, &b2))
-            return 0;
-        a = a2 > a ? a2 : a;
-        b = b2 < b ? b2 : b;
-    }
-    *x_lo = a > h0 ? a : h0;
-    *x_hi = b < h1 ? b : h1;
-    return *x_hi > *x_lo;
-}
-
+/* sp_emitter_range_in (core/nyquist.h, with the facet rule) with the band
+ * computed on the spot. */
 int sp_emitter_range(const sp_display *d, const sp_emitter *e, double *x_lo,
                      double *x_hi)
 {
