@@ -47,39 +47,46 @@
  *      representative vertices, shrunk by B and a rounding margin, lies in
  *      U(P) for every P of the group (aggregate()).
  *
- * Query, per group of up to 64 points within 0.5 mm (consecutive in Morton
- * order, at most 16 own polygons): a depth-first walk from the root, nearer
- * boxes first, keeps a list C of intervals certain for every point of the
- * group (the points' common input gaps, then the aggregates of fact 2) and
- * a list of candidate masks.  A node is skipped when it lies wholly behind
+ * Query, per group of up to GROUP_MAX points within GROUP_SIZE_MM (at most
+ * GROUP_POLYS own polygons; consecutive in the input order when it is
+ * coherent, as dense contours are, else in Morton order): a depth-first
+ * walk from the root, nearer boxes first, keeps a list C of intervals
+ * certain for every point of the group (the aggregates of fact 2, and the
+ * points' common input gaps where some point has several regions) and a
+ * list of candidate blocks.  A node is skipped when it lies wholly behind
  * every point, when its bound misses the group's window, or when its bound
- * lies inside C; a chain node wholly in front of the group that holds none
- * of the group's own masks adds its aggregate to C (none below one that
- * did); a leaf that survives is a candidate.  The candidates, sorted by
- * position, form runs of consecutive chain masks (make_runs), cut into
- * pieces that are case 2 of sp_mask_shadow for every point of the group and
- * the rest (prepare_runs).  Then each point starts from C plus its own input
- * gaps and adds, per fast piece, [min, max] of the projections of its
- * vertices (the union of its masks' shadows, which abut at the shared ends,
- * with the very values sp_mask_shadow computes), and the exact
- * sp_mask_shadow of every other candidate that is not its own: the
- * all-pairs loop restricted to the masks that can change the answer.
+ * lies inside C; a chain node of more than EMIT_K masks wholly in front of
+ * the group that holds none of the group's own masks adds its aggregate to
+ * C (none below one that did); a node of at most EMIT_K masks that survives
+ * is a candidate block: all its masks go to the points, unwalked.  The
+ * candidates, sorted by position, form runs of consecutive chain masks
+ * (make_runs), cut into pieces that are case 2 of sp_mask_shadow for every
+ * point of the group and the rest (prepare_runs).  Then each point starts
+ * from C plus its own input gaps and adds, per fast piece, [min, max] of
+ * the projections of its vertices (the union of its masks' shadows, which
+ * abut at the shared ends, with the very values sp_mask_shadow computes),
+ * and, per other piece, the exact shadows of its masks that are not its
+ * own, a stretch of them that is case 2 for this point as one interval
+ * (piece_shadows): the all-pairs loop restricted to the masks that can
+ * change the answer.
  * The window of a point is the hull of its input regions within its span
  * (the span when it has none), widened by 2 merge_tol: outside the hull the
  * hologram is occluded for it already (its input gaps), beyond the span it
  * does not count, and a shadow beyond the widened window cannot reach
  * either through the merge.  The group's window is the hull of its points'.
  *
- * Cost per scanplane: O(M log M) to build; per group O(k log M) nodes
- * where k is the number of places where the occluders' union has an edge
- * (silhouettes, the group's own neighbourhood); per point O(c) exact
- * projections, c the group's candidates (typically 10-40, against the M
- * masks of the all-pairs loop), but one merge per run.  Fully hidden groups stop as soon as C covers their
- * spans, so the back halves of closed objects cost O(log M) per group.  The
- * worst case (every point behind a comb of M gaps) is the output size,
- * O(N M).  Memory: the tree (about 170 bytes per mask), 40 bytes per point
- * of the line, and per thread the regions of its points before they are
- * copied into the output's per-line arena; nothing is allocated per point.
+ * Cost per scanplane: O(M log M) to build; per group O(k log(M/EMIT_K))
+ * nodes where k is the number of places where the occluders' union has an
+ * edge (silhouettes, the group's own neighbourhood); per point O(c)
+ * projections, c the group's candidate masks (about 50 on the benchmark's
+ * bunny, against the M masks of the all-pairs loop), vectorised for the
+ * fast pieces, but one merge per run or stretch.  Fully hidden groups stop
+ * as soon as C covers their spans, so the back halves of closed objects
+ * cost O(log M) per group.  The worst case (every point behind a comb of M
+ * gaps) is the output size, O(N M).  Memory: the tree (about 170 bytes per
+ * mask), about 120 bytes per point of the line, and per thread the regions
+ * of its points before they are copied into the output's per-line arena;
+ * nothing is allocated per point.
  *
  * Measured (scanplane bench, docs/occlude.md): identical output to the
  * all-pairs loop on every benchmark scene; see the docs for the speed-ups.
@@ -112,10 +119,10 @@
 #ifndef EMIT_K
 #define EMIT_K 8
 #endif
-#define COMP_MAX 32
+#define COMP_MAX 32 /* components of a point's union kept unsorted */
 #ifndef COHERENT_POINTS
 #define COHERENT_POINTS 8 /* input order kept when its groups average this many */
-#endif /* components of a point's union kept unsorted */
+#endif
 #ifndef GROUP_SIZE_MM
 #define GROUP_SIZE_MM 0.7
 #endif
