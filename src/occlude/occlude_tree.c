@@ -43,7 +43,8 @@ typedef struct item {
 } item;
 
 typedef struct build_scratch {
-    end_slot *ends; /* 4 cap slots */
+    end_slot *ends; /* 4 cap slots, all empty between builds */
+    int *used;      /* 2 cap: the slots a build filled (to scan and empty) */
     int *nb;      /* 2 per mask: neighbouring mask at end 0 / 1, or -1     */
     int *nbend;   /* the neighbour's end that meets it                      */
     char *kind;   /* 0 wild, 1 chain candidate, 2 other                     */
@@ -57,6 +58,7 @@ static void scratch_free(build_scratch *s)
     if (!s)
         return;
     free(s->ends);
+    free(s->used);
     free(s->nb);
     free(s->nbend);
     free(s->kind);
@@ -86,7 +88,7 @@ size_t occ_tree_bytes(const occ_tree *t)
                (size_t)t->cap_node * sizeof(occ_node) +
                (size_t)t->cap_pp * sizeof(occ_poly_pos) + (size_t)t->cap_ppnext * sizeof(int);
     if (t->scratch)
-        b += (size_t)t->cap_scratch * (4 * sizeof(end_slot) + 4 * sizeof(int) + 1 +
+        b += (size_t)t->cap_scratch * (4 * sizeof(end_slot) + 6 * sizeof(int) + 1 +
                                        sizeof(seq_rec) + sizeof(item));
     return b;
 }
@@ -125,10 +127,13 @@ static sp_status reserve(occ_tree *t, int n)
                 return SP_ERR_NOMEM;
             c *= 2;
         }
-        if (!(OCC_GROW(s->ends, 4 * (size_t)c) && OCC_GROW(s->nb, 2 * (size_t)c) &&
+        if (!(OCC_GROW(s->ends, 4 * (size_t)c) && OCC_GROW(s->used, 2 * (size_t)c) &&
+              OCC_GROW(s->nb, 2 * (size_t)c) &&
               OCC_GROW(s->nbend, 2 * (size_t)c) && OCC_GROW(s->kind, c) &&
               OCC_GROW(s->seq, c) && OCC_GROW(s->items, c)))
             return SP_ERR_NOMEM;
+        for (size_t h = 0; h < 4 * (size_t)c; h++) /* kept empty from here on */
+            s->ends[h].count = 0;
         s->cap = c;
         t->cap_scratch = c;
     }
@@ -175,41 +180,50 @@ static unsigned long long hash_xz(double x, double z)
     return mix(a ^ mix(b + 0x9e3779b97f4a7c15ULL));
 }
 
-/* Records end e of mask i at (x, z) in the table (size mask + 1). */
-static void put_end(end_slot *tab, unsigned long long size_mask, double x, double z, int i,
-                    int e)
+/* Records end e of mask i at (x, z) in the table (size mask + 1); returns
+ * the slot when this end is the first there, else -1. */
+static long long put_end(end_slot *tab, unsigned long long size_mask, double x, double z,
+                         int i, int e)
 {
     unsigned long long h = hash_xz(x, z) & size_mask;
     while (tab[h].count > 0 && !(tab[h].x == x && tab[h].z == z))
         h = (h + 1) & size_mask;
     end_slot *sl = &tab[h];
+    long long first = sl->count == 0 ? (long long)h : -1;
     if (sl->count == 0)
         sl->x = x, sl->z = z;
     if (sl->count < 2)
         sl->mask[sl->count] = i, sl->end[sl->count] = e;
     sl->count++;
+    return first;
 }
 
 /* Links the ends of chain candidates that meet exactly two at a point
- * (a hash table keyed by the exact coordinates: O(n)). */
+ * (a hash table keyed by the exact coordinates: O(n); only the slots
+ * filled are scanned, then emptied again for the next build). */
 static void link_ends(build_scratch *s, const sp_mask *m, int n)
 {
     unsigned long long size = 1;
     while (size < 4 * (unsigned long long)n)
         size *= 2;
     end_slot *tab = s->ends;
-    for (unsigned long long h = 0; h < size; h++)
-        tab[h].count = 0;
+    int nused = 0;
     for (int i = 0; i < n; i++) {
         s->nb[2 * i] = s->nb[2 * i + 1] = -1;
         if (s->kind[i] != 1)
             continue;
-        put_end(tab, size - 1, m[i].x0, m[i].z0, i, 0);
-        put_end(tab, size - 1, m[i].x1, m[i].z1, i, 1);
+        long long h0 = put_end(tab, size - 1, m[i].x0, m[i].z0, i, 0);
+        long long h1 = put_end(tab, size - 1, m[i].x1, m[i].z1, i, 1);
+        if (h0 >= 0)
+            s->used[nused++] = (int)h0;
+        if (h1 >= 0)
+            s->used[nused++] = (int)h1;
     }
-    for (unsigned long long h = 0; h < size; h++) {
-        const end_slot *sl = &tab[h];
-        if (sl->count != 2 || sl->mask[0] == sl->mask[1])
+    for (int u = 0; u < nused; u++) {
+        end_slot *sl = &tab[s->used[u]];
+        int pair = sl->count == 2 && sl->mask[0] != sl->mask[1];
+        sl->count = 0;
+        if (!pair)
             continue;
         s->nb[2 * sl->mask[0] + sl->end[0]] = sl->mask[1];
         s->nbend[2 * sl->mask[0] + sl->end[0]] = sl->end[1];
