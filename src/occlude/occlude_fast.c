@@ -392,7 +392,7 @@ static void morton_order(line_ws *L)
 
 static int add_poly(int *polys, int *n, int p)
 {
-    if (p < 0)
+    if (p < 0 || (*n > 0 && polys[*n - 1] == p)) /* along a face: the last one again */
         return 1;
     for (int k = 0; k < *n; k++)
         if (polys[k] == p)
@@ -479,18 +479,12 @@ static sp_status intersect(const sp_extent_list *a, const sp_extent_list *b,
 }
 
 /* A rectangle holding the group's sources, along the direction between its
- * extreme points (dense points on a face lie on a line: a thin one). */
-static void group_rectangle(const line_ws *L, const occ_grp *g, grp_ctx *gc)
+ * extreme points (dense points on a face lie on a line: a thin one); ext:
+ * the places in the group of its points of least and greatest x, then z. */
+static void group_rectangle(const line_ws *L, const occ_grp *g, const int ext[4], grp_ctx *gc)
 {
-    int by_x = gc->gx1 - gc->gx0 >= gc->gz1 - gc->gz0, a = 0, b = 0;
-    for (int k = 1; k < g->count; k++) {
-        const occ_pt *p = &L->pt[L->keys[g->first + k].i];
-        const occ_pt *pa = &L->pt[L->keys[g->first + a].i], *pb = &L->pt[L->keys[g->first + b].i];
-        if (by_x ? p->px < pa->px : p->pz < pa->pz)
-            a = k;
-        if (by_x ? p->px > pb->px : p->pz > pb->pz)
-            b = k;
-    }
+    int by_x = gc->gx1 - gc->gx0 >= gc->gz1 - gc->gz0;
+    int a = by_x ? ext[0] : ext[2], b = by_x ? ext[1] : ext[3];
     const occ_pt *pa = &L->pt[L->keys[g->first + a].i], *pb = &L->pt[L->keys[g->first + b].i];
     double ux = pb->px - pa->px, uz = pb->pz - pa->pz, len = sqrt(ux * ux + uz * uz);
     if (!(len > 0))
@@ -535,11 +529,13 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
     gc->gx1 = gc->gz1 = -HUGE_VAL;
     gc->tol = tol;
     gc->eps = o->geom_eps_mm;
-    int all_regions = 1, several = 0, polys[GROUP_POLYS], np = 0;
+    int all_regions = 1, several = 0, polys[GROUP_POLYS], np = 0, ext[4] = {0, 0, 0, 0};
     for (int k = 0; k < g->count; k++) {
         int i = L->keys[g->first + k].i;
         const occ_pt *p = &L->pt[i];
         const sp_emitter *e = &pts->pts[i];
+        ext[0] = p->px < gc->gx0 ? k : ext[0], ext[1] = p->px > gc->gx1 ? k : ext[1];
+        ext[2] = p->pz < gc->gz0 ? k : ext[2], ext[3] = p->pz > gc->gz1 ? k : ext[3];
         gc->gx0 = dmin(gc->gx0, p->px), gc->gx1 = dmax(gc->gx1, p->px);
         gc->gz0 = dmin(gc->gz0, p->pz), gc->gz1 = dmax(gc->gz1, p->pz);
         lo = dmin(lo, p->a), hi = dmax(hi, p->b);
@@ -550,7 +546,7 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
     }
     gc->w0 = dmax(lo - 2 * tol, h0);
     gc->w1 = dmin(hi + 2 * tol, h1);
-    group_rectangle(L, g, gc);
+    group_rectangle(L, g, ext, gc);
     w->nown = 0;
     for (int k = 0; k < np; k++) {
         for (int pos = occ_tree_polygon(&L->tree, polys[k]); pos >= 0;
