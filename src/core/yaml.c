@@ -260,63 +260,138 @@ sp_status sp_yaml_load(sp_context *ctx, const char *path, struct fy_document **d
     return s;
 }
 
-/* Whether c is YAML white space (inside a line). */
+/* Whether c is YAML white space (inside a line), or a line break. */
 static int is_white(char c) { return c == ' ' || c == '\t'; }
+static int is_break(char c) { return c == '\n' || c == '\r'; }
 
-/* Append raw[0..n) to out with '' read as ' ; -1 when out is full. */
-static int append_unquoted(const char *raw, size_t n, char *out, size_t size, size_t *at)
+/* A text being built in a caller's buffer; full: it did not fit. */
+typedef struct text_out {
+    char *buf;
+    size_t size, at;
+    size_t raw_white; /* trailing white taken from the input as it stands */
+    int full;
+} text_out;
+
+static void put(text_out *o, char c, int raw_white)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (raw[i] == '\'' && i + 1 < n && raw[i + 1] == '\'')
-            i++;
-        if (*at + 1 >= size)
-            return -1;
-        out[(*at)++] = raw[i];
+    if (o->at + 1 >= o->size) {
+        o->full = 1;
+        return;
     }
+    o->buf[o->at++] = c;
+    o->raw_white = raw_white ? o->raw_white + 1 : 0;
+}
+
+/* Code point u as UTF-8 (the parser has checked the escape). */
+static void put_utf8(text_out *o, unsigned long u)
+{
+    if (u < 0x80) {
+        put(o, (char)u, 0);
+    } else if (u < 0x800) {
+        put(o, (char)(0xC0 | u >> 6), 0);
+        put(o, (char)(0x80 | (u & 0x3F)), 0);
+    } else if (u < 0x10000) {
+        put(o, (char)(0xE0 | u >> 12), 0);
+        put(o, (char)(0x80 | ((u >> 6) & 0x3F)), 0);
+        put(o, (char)(0x80 | (u & 0x3F)), 0);
+    } else {
+        put(o, (char)(0xF0 | u >> 18), 0);
+        put(o, (char)(0x80 | ((u >> 12) & 0x3F)), 0);
+        put(o, (char)(0x80 | ((u >> 6) & 0x3F)), 0);
+        put(o, (char)(0x80 | (u & 0x3F)), 0);
+    }
+}
+
+/* Past the line break at raw[i] and the empty lines after it (white only),
+ * and the white that starts the next line; the count of empty lines. */
+static size_t skip_breaks(const char *raw, size_t n, size_t *i)
+{
+    size_t empty = 0;
+    for (;;) {
+        *i += raw[*i] == '\r' && *i + 1 < n && raw[*i + 1] == '\n' ? 2 : 1;
+        while (*i < n && is_white(raw[*i]))
+            (*i)++;
+        if (*i >= n || !is_break(raw[*i]))
+            return empty;
+        empty++;
+    }
+}
+
+/* The escape after a backslash at raw[*i] (double quotes; YAML 1.2, 5.7);
+ * *i moves past it. */
+static void put_escape(text_out *o, const char *raw, size_t n, size_t *i)
+{
+    static const char ESC[] = {'0', 'a', 'b', 't', '\t', 'n', 'v',
+                               'f', 'r', 'e', ' ', '"', '/', '\\'};
+    static const char VAL[] = {'\0', '\a', '\b', '\t', '\t', '\n', '\v',
+                               '\f', '\r', '\x1b', ' ', '"', '/', '\\'};
+    char e = raw[(*i)++];
+    for (size_t k = 0; k < sizeof ESC; k++)
+        if (ESC[k] == e) {
+            put(o, VAL[k], 0);
+            return;
+        }
+    int digits = e == 'x' ? 2 : e == 'u' ? 4 : e == 'U' ? 8 : 0;
+    unsigned long u = e == 'N' ? 0x85 : e == '_' ? 0xA0 : e == 'L' ? 0x2028 : 0x2029;
+    if (digits) {
+        u = 0;
+        for (int d = 0; d < digits && *i < n; d++, (*i)++) {
+            char h = raw[*i];
+            u = 16 * u + (unsigned long)(h <= '9' ? h - '0' : (h | 0x20) - 'a' + 10);
+        }
+    }
+    put_utf8(o, u);
+}
+
+/* The content of a quoted scalar, raw[0..n) between its quotes, as YAML
+ * 1.2 reads it (7.3.1, 7.3.2, 6.5): in single quotes '' is a quote; in
+ * double quotes a backslash starts an escape, and a backslash before a line
+ * break joins the lines; an unescaped line break folds, with the white
+ * space around it, to one space, or to k line feeds when k empty lines
+ * follow it.  0, or -1 when it does not fit in size bytes. */
+static int unquote(const char *raw, size_t n, int dq, char *buf, size_t size, size_t *len)
+{
+    text_out o = {buf, size, 0, 0, 0};
+    for (size_t i = 0; i < n && !o.full;) {
+        char c = raw[i];
+        if (!dq && c == '\'' && i + 1 < n && raw[i + 1] == '\'') {
+            put(&o, '\'', 0);
+            i += 2;
+        } else if (dq && c == '\\' && i + 1 < n && is_break(raw[i + 1])) {
+            i++;
+            size_t empty = skip_breaks(raw, n, &i); /* joined: no space */
+            for (size_t k = 0; k < empty; k++)
+                put(&o, '\n', 0);
+        } else if (dq && c == '\\' && i + 1 < n) {
+            i++;
+            put_escape(&o, raw, n, &i);
+        } else if (is_break(c)) {
+            o.at -= o.raw_white; /* white before a break goes */
+            o.raw_white = 0;
+            size_t empty = skip_breaks(raw, n, &i);
+            for (size_t k = 0; k < (empty ? empty : 1); k++)
+                put(&o, empty ? '\n' : ' ', 0);
+        } else {
+            put(&o, c, is_white(c));
+            i++;
+        }
+    }
+    if (o.full || size == 0)
+        return -1;
+    buf[o.at] = '\0';
+    *len = o.at;
     return 0;
 }
 
-/* The content of a single-quoted scalar, raw[0..n) between its quotes,
- * unescaped (YAML 1.2, 7.3.2): '' is a quote; a line break with the white
- * space around it folds to one space, or to k line feeds when k empty
- * lines follow it. */
-static int unquote_single(const char *raw, size_t n, char *out, size_t size, size_t *len)
+/* Whether the quoted scalar raw[0..n) is one that libfyaml 0.7.12 leaks
+ * memory formatting: a single-quoted one with '' escapes, or one of either
+ * style that spans lines (found by fuzzing: runs of '' and mixes of CR, LF
+ * and blanks; docs/robustness.md).  Those are read by unquote instead. */
+static int read_here(const char *raw, size_t n, int dq)
 {
-    size_t at = 0, i = 0;
-    while (i <= n) {
-        size_t end = i; /* the line raw[i..end) */
-        while (end < n && raw[end] != '\n' && raw[end] != '\r')
-            end++;
-        size_t lo = i, hi = end;
-        if (i > 0)
-            while (lo < hi && is_white(raw[lo]))
-                lo++;
-        if (end < n)
-            while (hi > lo && is_white(raw[hi - 1]))
-                hi--;
-        if (append_unquoted(raw + lo, hi - lo, out, size, &at))
-            return -1;
-        if (end >= n)
-            break;
-        int empty = 0; /* line breaks of the empty lines after this one */
-        for (i = end;;) {
-            i += raw[i] == '\r' && i + 1 < n && raw[i + 1] == '\n' ? 2 : 1;
-            size_t j = i;
-            while (j < n && is_white(raw[j]))
-                j++;
-            if (j >= n || (raw[j] != '\n' && raw[j] != '\r'))
-                break;
-            empty++;
-            i = j;
-        }
-        for (int k = 0; k < (empty ? empty : 1); k++) {
-            if (at + 1 >= size)
-                return -1;
-            out[at++] = empty ? '\n' : ' ';
-        }
-    }
-    out[at] = '\0';
-    *len = at;
+    for (size_t i = 0; i < n; i++)
+        if (is_break(raw[i]) || (!dq && raw[i] == '\'' && i + 1 < n && raw[i + 1] == '\''))
+            return 1;
     return 0;
 }
 
@@ -330,13 +405,14 @@ const char *sp_yaml_scalar(struct fy_node *n, char *buf, size_t size, size_t *le
     const char *input = cfg ? cfg->userdata : NULL;
     const struct fy_mark *a = t ? fy_token_start_mark(t) : NULL;
     const struct fy_mark *b = t ? fy_token_end_mark(t) : NULL;
-    if (fy_node_get_style(n) == FYNS_SINGLE_QUOTED && input && a && b &&
-        b->input_pos >= a->input_pos) {
+    enum fy_node_style st = fy_node_get_style(n);
+    int quoted = st == FYNS_SINGLE_QUOTED || st == FYNS_DOUBLE_QUOTED;
+    if (quoted && input && a && b && b->input_pos >= a->input_pos) {
         const char *raw = input + a->input_pos;
         size_t rn = b->input_pos - a->input_pos;
-        for (size_t i = 0; i + 1 < rn; i++)
-            if (raw[i] == '\'' && raw[i + 1] == '\'')
-                return size > 0 && !unquote_single(raw, rn, buf, size, len) ? buf : NULL;
+        int dq = st == FYNS_DOUBLE_QUOTED;
+        if (read_here(raw, rn, dq))
+            return unquote(raw, rn, dq, buf, size, len) ? NULL : buf;
     }
     return fy_node_get_scalar(n, len);
 }

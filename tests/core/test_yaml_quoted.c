@@ -1,8 +1,9 @@
 /*
  * test_yaml_quoted.c -- sp_yaml_scalar, the one reader of scalar text:
- * single-quoted scalars with '' escapes are unescaped by Scanplane
- * (libfyaml 0.7.12 leaks when it formats them; the ASan tier of the test
- * suite checks leaks), the rest come from libfyaml.  Expected texts are
+ * single-quoted scalars with '' escapes and quoted scalars that span
+ * lines are read by Scanplane (libfyaml 0.7.12 leaks when it formats some
+ * of them; the ASan tier of the test suite checks leaks), the rest come
+ * from libfyaml.  Expected texts are
  * written by hand from YAML 1.2 (7.3.2 single-quoted style, 6.5 line
  * folding); the cases without '' are also compared with libfyaml's own
  * text.  Ends with the issue 13 reproducer as a display value and key.
@@ -70,6 +71,27 @@ TEST(line_folding_with_escapes)
     EXPECT("v: '''\n  '\n", "' ", 0);                 /* a break before the quote */
 }
 
+/* Quoted scalars that span lines, read here too (libfyaml leaked on the
+ * fuzzers' mixes of CR, LF and blanks); where libfyaml does not leak
+ * (these), its text is the same. */
+TEST(multi_line_quoted)
+{
+    EXPECT("v: \"a\\tb\n  c\"\n", "a\tb c", 1);
+    EXPECT("v: \"ab\\\n   cd\"\n", "abcd", 1);          /* an escaped line break */
+    EXPECT("v: \"ab\\\n\n  cd\"\n", "ab\ncd", 1);       /* ... and an empty line */
+    EXPECT("v: \"\\u00e9\\x41\n \\U0001F600\"\n", "\xC3\xA9" "A \xF0\x9F\x98\x80", 1);
+    EXPECT("v: \"x \\\" \\\\ \\/\n y\"\n", "x \" \\ / y", 1);
+    EXPECT("v: \"p\\N\\_\\L\\P\n q\"\n", "p\xC2\x85\xC2\xA0\xE2\x80\xA8\xE2\x80\xA9 q", 1);
+    EXPECT("v: '  \n x'\n", " x", 1);
+    EXPECT("v: 'a\r\n\r\n  b'\n", "a\nb", 1);
+    /* an escaped blank before a line break stays (libfyaml 0.7.12 gives
+     * "ab" and a stray byte here) */
+    EXPECT("v: \"a\\ \n b\"\n", "a  b", 0);
+    /* the fuzzers' input that leaked, in both quote styles */
+    EXPECT("v: ',:\n\r\r\n\r \n\r\r\r \n\r\n\r\r\r \r '\n", ",:\n\n\n\n\n\n\n\n\n\n\n\n\n", 0);
+    EXPECT("v: \",:\n\r\r\n\r \n\r\r\r \n\r\n\r\r\r \r \"\n", ",:\n\n\n\n\n\n\n\n\n\n\n\n\n", 0);
+}
+
 TEST(other_scalars_from_libfyaml)
 {
     EXPECT("v: plain text\n", "plain text", 1);
@@ -124,6 +146,7 @@ int main(void)
     ctx.quiet = 1;
     RUN(escapes_unescaped_here);
     RUN(line_folding_with_escapes);
+    RUN(multi_line_quoted);
     RUN(other_scalars_from_libfyaml);
     RUN(too_long);
     RUN(issue_13_leak_reproducer);
