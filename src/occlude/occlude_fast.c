@@ -60,8 +60,12 @@
  * C (none below one that did); a node of at most EMIT_K masks that survives
  * is a candidate block: all its masks go to the points, unwalked.  The
  * candidates, sorted by position, form runs of consecutive chain masks
- * (make_runs), cut into pieces that are case 2 of sp_mask_shadow for every
- * point of the group and the rest (prepare_runs).  Then each point starts
+ * (block_runs), cut into pieces that are case 2 of sp_mask_shadow for every
+ * point of the group and the rest (prepare_runs: one vectorised test over
+ * the tree's arrays of mask ends; a fast piece's vertices are a slice of
+ * the tree's chain vertices).  A group with no candidate, no certain
+ * interval and no wild mask shadows none of its points: each gets its
+ * input regions within its span straight away.  Then each point starts
  * from C plus its own input gaps and adds, per fast piece, [min, max] of
  * the projections of its vertices (the union of its masks' shadows, which
  * abut at the shared ends, with the very values sp_mask_shadow computes),
@@ -115,9 +119,11 @@
 /* A node of at most EMIT_K masks that the walk cannot skip hands all its
  * masks to the points as candidates instead of being walked further: near
  * the leaves a node costs the walk more than a few more candidate masks
- * cost the points (per point a case-2 mask is one projection). */
+ * cost the points (per point a case-2 mask is one projection).  12: since
+ * the group-wide case-2 test is vectorised, 8, 12 and 16 time alike on one
+ * bunny and 12-16 some 4 % faster than 8 on three bunnies (24 Dec). */
 #ifndef EMIT_K
-#define EMIT_K 8
+#define EMIT_K 12
 #endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
 #ifndef COHERENT_POINTS
@@ -186,6 +192,8 @@ typedef struct thread_ws {
                              their projections from the point at hand    */
     int nv, cap_v;
     int *stack, *cand, *own;
+    unsigned char *flag; /* per mask of a run: case 2 for the group (prepare_runs) */
+    int cap_flag;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
@@ -752,6 +760,42 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
     return SP_OK;
 }
 
+/* The candidate blocks w->cb[0..nb-1] (sorted, disjoint ranges of
+ * positions) cut into w->run as make_runs cuts their masks, without
+ * listing them one by one: within a block a run goes on to the end of its
+ * chain (tree.runend), and it goes on into the next block when that starts
+ * where it stops and the chain links them. */
+static sp_status block_runs(const occ_tree *t, thread_ws *w, int nb)
+{
+    int n = 0;
+    for (int q = 0; q < nb; q++)
+        n += w->cb[q].cnt;
+    if (n > w->cap_run) {
+        int cap = w->cap_run ? w->cap_run : 64;
+        while (cap < n)
+            cap *= 2;
+        if (!OCC_GROW(w->run, cap))
+            return SP_ERR_NOMEM;
+        w->cap_run = cap;
+    }
+    w->ncand = n;
+    int nr = 0;
+    for (int q = 0; q < nb; q++) {
+        int p = w->cb[q].pos, e = p + w->cb[q].cnt;
+        while (p < e) {
+            int stop = t->runend[p] < e ? t->runend[p] : e;
+            occ_run *last = nr > 0 ? &w->run[nr - 1] : NULL;
+            if (last && last->pos + last->cnt == p && t->link[p - 1])
+                last->cnt += stop - p;
+            else
+                w->run[nr++] = (occ_run){p, stop - p, -1};
+            p = stop;
+        }
+    }
+    w->nrun = nr;
+    return SP_OK;
+}
+
 /* 1 when one of the group's own masks is at a position in [lo, hi). */
 static int holds_own_range(const grp_ctx *g, int lo, int hi)
 {
@@ -766,64 +810,43 @@ static int holds_own_range(const grp_ctx *g, int lo, int hi)
     return a < g->nown && g->own[a] < hi;
 }
 
-/* 1 when mask m is case 2 of occ_shadow_len for every point of the group's
- * rectangle: wholly in front of it, at z <= 0, long enough, and its line
- * passes nowhere near it.  The collinear test's cross product c(P) is
- * affine in P, so over the rectangle it lies within its value at the
- * centre plus or minus its gradient's components along the axes times the
- * half-extents; the margin covers the rounding of these evaluations and of
- * the per-point one (scale bounds the terms' magnitudes). */
-static int case2_for_group(const sp_mask *m, double len, const grp_ctx *g)
+/* flag[k] = 1 when mask pos + k is case 2 of occ_shadow_len for every
+ * point of the group's rectangle: wholly in front of it, at z <= 0, long
+ * enough, and its line passes nowhere near it.  The collinear test's cross
+ * product c(P) is affine in P, so over the rectangle it lies within its
+ * value at the centre plus or minus its gradient's components along the
+ * axes times the half-extents; the margin covers the rounding of these
+ * evaluations and of the per-point one (scale bounds the terms'
+ * magnitudes).  Branch-free over the tree's arrays of mask ends, so that
+ * it vectorises (a group tests some 50 candidate masks). */
+OCC_CLONES static void case2_flags(const occ_tree *t, const grp_ctx *g, int pos, int n,
+                                   unsigned char *restrict flag)
 {
-    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
-    if (!(az > g->rz1 && bz > g->rz1 && az <= 0 && bz <= 0 && len > g->eps))
-        return 0;
-    double ex = bx - ax, ez = bz - az, dx = g->rcx - ax, dz = g->rcz - az;
-    double c = ex * dz - ez * dx;
-    double var = g->rhu * fabs(ex * g->ruz - ez * g->rux) + g->rhv * fabs(ex * g->rux + ez * g->ruz);
-    double r = g->rhu + g->rhv;
-    double scale = fabs(ex) * (fabs(dz) + r) + fabs(ez) * (fabs(dx) + r);
-    return fabs(c) - var > 2 * g->eps * len + 1e-12 * scale;
-}
-
-/* Lists the vertices of run r (consecutive chain masks) in chain order at
- * w->vx/vz[w->nv ..]: the first mask's free end first. */
-static void run_vertices(const occ_tree *t, occ_run *r, thread_ws *w)
-{
-    const sp_mask *m = &t->mask[r->pos];
-    double px = m->x0, pz = m->z0, qx = m->x1, qz = m->z1;
-    if (r->cnt > 1) {
-        const sp_mask *n = &t->mask[r->pos + 1];
-        if ((px == n->x0 && pz == n->z0) || (px == n->x1 && pz == n->z1))
-            px = m->x1, pz = m->z1, qx = m->x0, qz = m->z0; /* end 0 is shared */
+    const double *restrict AX = t->ax + pos, *restrict AZ = t->az + pos;
+    const double *restrict BX = t->bx + pos, *restrict BZ = t->bz + pos;
+    const double *restrict LEN = t->len + pos;
+    double rz1 = g->rz1, eps = g->eps, rcx = g->rcx, rcz = g->rcz, rux = g->rux, ruz = g->ruz;
+    double rhu = g->rhu, rhv = g->rhv, r = g->rhu + g->rhv;
+    for (int k = 0; k < n; k++) {
+        double ax = AX[k], az = AZ[k], bx = BX[k], bz = BZ[k], len = LEN[k];
+        int front = (az > rz1) & (bz > rz1) & (az <= 0) & (bz <= 0) & (len > eps);
+        double ex = bx - ax, ez = bz - az, dx = rcx - ax, dz = rcz - az;
+        double c = ex * dz - ez * dx;
+        double var = rhu * fabs(ex * ruz - ez * rux) + rhv * fabs(ex * rux + ez * ruz);
+        double scale = fabs(ex) * (fabs(dz) + r) + fabs(ez) * (fabs(dx) + r);
+        flag[k] = (unsigned char)(front & (fabs(c) - var > 2 * eps * len + 1e-12 * scale));
     }
-    int v = w->nv;
-    r->v0 = v;
-    w->vx[v] = px, w->vz[v] = pz, w->vx[v + 1] = qx, w->vz[v + 1] = qz;
-    for (int i = r->pos + 1; i < r->pos + r->cnt; i++, v++) {
-        const sp_mask *n = &t->mask[i];
-        int from0 = n->x0 == w->vx[v + 1] && n->z0 == w->vz[v + 1];
-        w->vx[v + 2] = from0 ? n->x1 : n->x0;
-        w->vz[v + 2] = from0 ? n->z1 : n->z0;
-    }
-    w->nv += r->cnt + 1;
-}
-
-/* 1 when mask i is case 2 for the whole group and none of its own (own:
- * whether its run holds one of them at all). */
-static int mask_fast(const occ_tree *t, const grp_ctx *g, int i, int own)
-{
-    return case2_for_group(&t->mask[i], t->len[i], g) && !(own && holds_own_range(g, i, i + 1));
 }
 
 /* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
  * point of the group and none of its own (per point: only the projections
- * of their vertices, listed by run_vertices), and the rest. */
+ * of their vertices, copied in chain order from the tree's chain vertices
+ * to w->vx/vz), and the rest. */
 static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
 {
-    int need = 0;
+    int need = 0, longest = 0;
     for (int q = 0; q < w->nrun; q++)
-        need += w->run[q].cnt;
+        need += w->run[q].cnt, longest = w->run[q].cnt > longest ? w->run[q].cnt : longest;
     if (2 * need > w->cap_v) {
         int cap = w->cap_v ? w->cap_v : 256;
         while (cap < 2 * need)
@@ -840,20 +863,35 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             return SP_ERR_NOMEM;
         w->cap_run2 = cap;
     }
+    if (longest > w->cap_flag) {
+        int cap = w->cap_flag ? w->cap_flag : 64;
+        while (cap < longest)
+            cap *= 2;
+        if (!OCC_GROW(w->flag, cap))
+            return SP_ERR_NOMEM;
+        w->cap_flag = cap;
+    }
     int n = 0;
     w->nv = 0;
+    unsigned char *f = w->flag;
     for (int q = 0; q < w->nrun; q++) {
         const occ_run *r = &w->run[q];
-        int own = holds_own_range(g, r->pos, r->pos + r->cnt), next = -1;
-        for (int i = r->pos; i < r->pos + r->cnt;) {
-            int fast = next >= 0 ? next : mask_fast(t, g, i, own);
+        case2_flags(t, g, r->pos, r->cnt, f);
+        if (holds_own_range(g, r->pos, r->pos + r->cnt))
+            for (int k = 0; k < r->cnt; k++)
+                f[k] &= (unsigned char)!holds_own_range(g, r->pos + k, r->pos + k + 1);
+        for (int i = 0; i < r->cnt;) {
             int k = i + 1;
-            next = -1;
-            while (k < r->pos + r->cnt && (next = mask_fast(t, g, k, own)) == fast)
+            while (k < r->cnt && f[k] == f[i])
                 k++;
-            occ_run piece = {i, k - i, -1};
-            if (fast)
-                run_vertices(t, &piece, w);
+            occ_run piece = {r->pos + i, k - i, -1};
+            if (f[i]) { /* case 2 masks are chain masks: vfirst >= 0 */
+                int v = t->vfirst[r->pos + i];
+                memcpy(w->vx + w->nv, t->vx + v, (size_t)(k - i + 1) * sizeof *w->vx);
+                memcpy(w->vz + w->nv, t->vz + v, (size_t)(k - i + 1) * sizeof *w->vz);
+                piece.v0 = w->nv;
+                w->nv += k - i + 1;
+            }
             w->run2[n++] = piece;
             i = k;
         }
@@ -923,17 +961,7 @@ static sp_status walk(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         if (!occ_contains(&w->ug, w->cb[q].s0, w->cb[q].s1))
             w->cb[k++] = w->cb[q];
     sort_cands(w->cb, k);
-    int n = 0;
-    for (int q = 0; q < k; q++)
-        n += w->cb[q].cnt;
-    if (grow_ints(&w->cand, &w->cap_cand, n))
-        return SP_ERR_NOMEM;
-    n = 0;
-    for (int q = 0; q < k; q++)
-        for (int i = 0; i < w->cb[q].cnt; i++)
-            w->cand[n++] = w->cb[q].pos + i;
-    w->ncand = n;
-    sp_status st = make_runs(t, w);
+    sp_status st = block_runs(t, w, k);
     return st ? st : prepare_runs(t, g, w);
 }
 
@@ -1138,6 +1166,8 @@ static int piece_shadows(const occ_tree *t, const sp_emitter *e, const occ_pt *p
     return hidden;
 }
 
+static sp_status finish_point(thread_ws *w, const occ_pt *p, double tol, occ_res *r, int buf);
+
 /* Stages 5-7 for one point from the group's certain list and candidate
  * runs (w->run: maximal runs of consecutive chain masks among the
  * candidates; a lone mask is a run of one). */
@@ -1147,6 +1177,19 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
 {
     double tol = o->merge_tol_mm, eps = o->geom_eps_mm, s0, s1;
     *r = (occ_res){-1, buf, 0};
+    sp_extent gap[2];
+    int ngap = input_gaps_one(e, h0, h1, gap);
+    if (ngap >= 0 && w->nrun == 0 && w->ug.count == 0 && t->nmask == t->ntree) {
+        /* nothing can shadow it (a group with no candidates and no certain
+         * interval, no wild mask): its union is its input gaps, sorted
+         * already; merged as at the end of the general path */
+        int n = 0;
+        for (int k = 0; k < ngap && n >= 0; k++)
+            w->c.shadows++, n = push_shadow(w, n, gap[k].start, gap[k].end);
+        if (n < 0 || merge_shadows(w, n, tol))
+            return SP_ERR_NOMEM;
+        return finish_point(w, p, tol, r, buf);
+    }
     /* the union starts from C and the point's input gaps (the closure does
      * not depend on the order of insertion) */
     occ_union u = {0, 0};
@@ -1156,8 +1199,6 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         return SP_ERR_NOMEM;
     u.merged = u.n;
     int hidden = 0;
-    sp_extent gap[2];
-    int ngap = input_gaps_one(e, h0, h1, gap);
     if (ngap < 0) { /* several input regions: the general rule */
         sp_extents_clear(&w->gaps);
         if (occ_insert_input_gaps(e, h0, h1, tol, &w->gaps, &w->tmp))
@@ -1216,6 +1257,12 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
     }
     if (merge_shadows(w, u.n, tol))
         return SP_ERR_NOMEM;
+    return finish_point(w, p, tol, r, buf);
+}
+
+/* Stages 6 and 7 for a point whose union of shadows is w->occ. */
+static sp_status finish_point(thread_ws *w, const occ_pt *p, double tol, occ_res *r, int buf)
+{
     if (occ_covers(&w->occ, p->lo, p->hi, tol)) {
         w->c.dropped++;
         return SP_OK;
@@ -1374,6 +1421,7 @@ static void thread_ws_free(thread_ws *w)
     free(w->cb);
     free(w->sh);
     free(w->own);
+    free(w->flag);
     free(w->rb);
     sp_extents_free(&w->ug);
     sp_extents_free(&w->occ);
@@ -1388,7 +1436,7 @@ static size_t thread_ws_bytes(const thread_ws *w)
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
                (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
-               3 * (size_t)w->cap_v * sizeof(double) +
+               3 * (size_t)w->cap_v * sizeof(double) + (size_t)w->cap_flag +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)

@@ -5,9 +5,10 @@
  * 1. Chains.  A mask is a chain candidate when both ends are at z <= 0 and
  *    its length, computed exactly as sp_mask_shadow computes it, exceeds
  *    geom_eps_mm (so sp_mask_shadow never skips it as degenerate or clips
- *    it at the hologram plane).  The 2n ends of the candidates are sorted by
- *    (x, z); a run of exactly two equal ends of two different masks links
- *    them.  Chains are walked from every free end, in mask order, then the
+ *    it at the hologram plane).  The 2n ends of the candidates go into a hash
+ *    table keyed by their exact (x, z) (slots of one int each, so that the
+ *    probes stay in L1); exactly two equal ends of two different masks at
+ *    one point link them.  Chains are walked from every free end, in mask order, then the
  *    remaining closed loops: the order is fixed by the input, not by the
  *    thread count.  The stored masks are not reoriented (sp_mask_shadow's
  *    rounding depends on the order of the ends); the chain order is kept in
@@ -16,6 +17,11 @@
  *    are split recursively at the median of their bounding-box centres along
  *    the longer axis; an item's chain becomes a balanced binary tree over its
  *    masks in chain order.  Leaves hold one mask; n masks give 2n - 1 nodes.
+ * 3. Arrays by position for the per-group work of occlude_fast.c: the ends
+ *    and lengths of the masks (contiguous, so that the group-wide case-2 test
+ *    vectorises), the end of each run of linked masks (runs are cut from
+ *    candidate blocks without listing their masks), and each chain's
+ *    vertices in chain order (a fast piece's vertices are a slice of them).
  * Cost O(n log n) per scanplane, memory O(n).
  */
 #include "occlude/occlude_internal.h"
@@ -24,13 +30,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* A slot of the table of mask ends keyed by their exact (x, z). */
-typedef struct end_slot {
-    double x, z;
-    int count;        /* ends at this point; 0: empty slot */
-    int mask[2], end[2];
-} end_slot;
 
 typedef struct seq_rec {
     int mask, flip; /* flip: the chain runs from end 1 to end 0 of the mask */
@@ -43,8 +42,14 @@ typedef struct item {
 } item;
 
 typedef struct build_scratch {
-    end_slot *ends; /* 4 cap slots, all empty between builds */
+    int *slot;      /* 4 cap: the table of mask ends keyed by their exact
+                       (x, z): the first end met there (2 mask + end), or
+                       -1; all -1 between builds.  Ints, not the ends' data:
+                       16 KB at 512 masks, so that the probes stay in L1  */
     int *used;      /* 2 cap: the slots a build filled (to scan and empty) */
+    int *count;     /* 2 cap, per first end: the ends at its point         */
+    int *second;    /* 2 cap, per first end: the second end there          */
+    double *len;    /* cap: the input masks' lengths (occ_mask_len)         */
     int *nb;      /* 2 per mask: neighbouring mask at end 0 / 1, or -1     */
     int *nbend;   /* the neighbour's end that meets it                      */
     char *kind;   /* 0 wild, 1 chain candidate, 2 other                     */
@@ -57,8 +62,11 @@ static void scratch_free(build_scratch *s)
 {
     if (!s)
         return;
-    free(s->ends);
+    free(s->slot);
     free(s->used);
+    free(s->count);
+    free(s->second);
+    free(s->len);
     free(s->nb);
     free(s->nbend);
     free(s->kind);
@@ -77,6 +85,14 @@ void occ_tree_free(occ_tree *t)
     free(t->node);
     free(t->pp);
     free(t->ppnext);
+    free(t->ax);
+    free(t->az);
+    free(t->bx);
+    free(t->bz);
+    free(t->vfirst);
+    free(t->runend);
+    free(t->vx);
+    free(t->vz);
     scratch_free(t->scratch);
     memset(t, 0, sizeof *t);
 }
@@ -86,9 +102,11 @@ size_t occ_tree_bytes(const occ_tree *t)
     size_t b = (size_t)t->cap_mask * sizeof(sp_mask) + (size_t)t->cap_len * sizeof(double) +
                (size_t)t->cap_link +
                (size_t)t->cap_node * sizeof(occ_node) +
-               (size_t)t->cap_pp * sizeof(occ_poly_pos) + (size_t)t->cap_ppnext * sizeof(int);
+               (size_t)t->cap_pp * sizeof(occ_poly_pos) + (size_t)t->cap_ppnext * sizeof(int) +
+               (size_t)t->cap_soa * (4 * sizeof(double) + 2 * sizeof(int)) +
+               (size_t)t->cap_vert * 2 * sizeof(double);
     if (t->scratch)
-        b += (size_t)t->cap_scratch * (4 * sizeof(end_slot) + 6 * sizeof(int) + 1 +
+        b += (size_t)t->cap_scratch * (4 * sizeof(int) + 10 * sizeof(int) + sizeof(double) + 1 +
                                        sizeof(seq_rec) + sizeof(item));
     return b;
 }
@@ -127,13 +145,15 @@ static sp_status reserve(occ_tree *t, int n)
                 return SP_ERR_NOMEM;
             c *= 2;
         }
-        if (!(OCC_GROW(s->ends, 4 * (size_t)c) && OCC_GROW(s->used, 2 * (size_t)c) &&
+        if (!(OCC_GROW(s->slot, 4 * (size_t)c) && OCC_GROW(s->used, 2 * (size_t)c) &&
+              OCC_GROW(s->count, 2 * (size_t)c) && OCC_GROW(s->second, 2 * (size_t)c) &&
+              OCC_GROW(s->len, c) &&
               OCC_GROW(s->nb, 2 * (size_t)c) &&
               OCC_GROW(s->nbend, 2 * (size_t)c) && OCC_GROW(s->kind, c) &&
               OCC_GROW(s->seq, c) && OCC_GROW(s->items, c)))
             return SP_ERR_NOMEM;
         for (size_t h = 0; h < 4 * (size_t)c; h++) /* kept empty from here on */
-            s->ends[h].count = 0;
+            s->slot[h] = -1;
         s->cap = c;
         t->cap_scratch = c;
     }
@@ -144,6 +164,18 @@ static sp_status reserve(occ_tree *t, int n)
         grow((void **)&t->pp, &t->cap_pp, 2 * need, sizeof *t->pp) ||
         grow((void **)&t->ppnext, &t->cap_ppnext, need, sizeof *t->ppnext))
         return SP_ERR_NOMEM;
+    if (need > t->cap_soa) {
+        if (!(OCC_GROW(t->ax, need) && OCC_GROW(t->az, need) && OCC_GROW(t->bx, need) &&
+              OCC_GROW(t->bz, need) && OCC_GROW(t->vfirst, need) &&
+              OCC_GROW(t->runend, need)))
+            return SP_ERR_NOMEM;
+        t->cap_soa = need;
+    }
+    if (2 * need > t->cap_vert) { /* at most one vertex more than masks per chain */
+        if (!(OCC_GROW(t->vx, 2 * need) && OCC_GROW(t->vz, 2 * need)))
+            return SP_ERR_NOMEM;
+        t->cap_vert = 2 * need;
+    }
     return SP_OK;
 }
 
@@ -171,31 +203,39 @@ static unsigned long long mix(unsigned long long h)
     return h ^ (h >> 33);
 }
 
-static unsigned long long hash_xz(double x, double z)
+/* Slot of the point (x, z) in a table of 2^bits slots: multiplicative
+ * hashing of the coordinates' bit patterns, the top bits of the product
+ * (they depend on every bit of the input, also for coordinates whose low
+ * mantissa bits are zero). */
+static unsigned long long hash_xz(double x, double z, int bits)
 {
     unsigned long long a, b;
     x += 0.0, z += 0.0; /* -0 and +0 compare equal: hash them alike */
     memcpy(&a, &x, sizeof a);
     memcpy(&b, &z, sizeof b);
-    return mix(a ^ mix(b + 0x9e3779b97f4a7c15ULL));
+    return ((a ^ (b * 0xc2b2ae3d27d4eb4fULL)) * 0x9e3779b97f4a7c15ULL) >> (64 - bits);
 }
 
-/* Records end e of mask i at (x, z) in the table (size mask + 1); returns
- * the slot when this end is the first there, else -1. */
-static long long put_end(end_slot *tab, unsigned long long size_mask, double x, double z,
-                         int i, int e)
+static double end_x(const sp_mask *m, int e) { return e & 1 ? m[e >> 1].x1 : m[e >> 1].x0; }
+static double end_z(const sp_mask *m, int e) { return e & 1 ? m[e >> 1].z1 : m[e >> 1].z0; }
+
+/* Records end e (2 mask + end) of the masks m in the table (2^bits slots);
+ * returns the slot when e is the first end at its point, else -1. */
+static long long put_end(build_scratch *s, const sp_mask *m, int bits, int e)
 {
-    unsigned long long h = hash_xz(x, z) & size_mask;
-    while (tab[h].count > 0 && !(tab[h].x == x && tab[h].z == z))
+    double x = end_x(m, e), z = end_z(m, e);
+    unsigned long long size_mask = (1ULL << bits) - 1, h = hash_xz(x, z, bits);
+    int f;
+    while ((f = s->slot[h]) >= 0 && !(end_x(m, f) == x && end_z(m, f) == z))
         h = (h + 1) & size_mask;
-    end_slot *sl = &tab[h];
-    long long first = sl->count == 0 ? (long long)h : -1;
-    if (sl->count == 0)
-        sl->x = x, sl->z = z;
-    if (sl->count < 2)
-        sl->mask[sl->count] = i, sl->end[sl->count] = e;
-    sl->count++;
-    return first;
+    if (f < 0) {
+        s->slot[h] = e;
+        s->count[e] = 1;
+        return (long long)h;
+    }
+    if (s->count[f]++ == 1)
+        s->second[f] = e;
+    return -1;
 }
 
 /* Links the ends of chain candidates that meet exactly two at a point
@@ -203,32 +243,28 @@ static long long put_end(end_slot *tab, unsigned long long size_mask, double x, 
  * filled are scanned, then emptied again for the next build). */
 static void link_ends(build_scratch *s, const sp_mask *m, int n)
 {
-    unsigned long long size = 1;
-    while (size < 4 * (unsigned long long)n)
-        size *= 2;
-    end_slot *tab = s->ends;
+    int bits = 1;
+    while ((1ULL << bits) < 4 * (unsigned long long)n)
+        bits++;
     int nused = 0;
     for (int i = 0; i < n; i++) {
         s->nb[2 * i] = s->nb[2 * i + 1] = -1;
         if (s->kind[i] != 1)
             continue;
-        long long h0 = put_end(tab, size - 1, m[i].x0, m[i].z0, i, 0);
-        long long h1 = put_end(tab, size - 1, m[i].x1, m[i].z1, i, 1);
+        long long h0 = put_end(s, m, bits, 2 * i);
+        long long h1 = put_end(s, m, bits, 2 * i + 1);
         if (h0 >= 0)
             s->used[nused++] = (int)h0;
         if (h1 >= 0)
             s->used[nused++] = (int)h1;
     }
     for (int u = 0; u < nused; u++) {
-        end_slot *sl = &tab[s->used[u]];
-        int pair = sl->count == 2 && sl->mask[0] != sl->mask[1];
-        sl->count = 0;
-        if (!pair)
-            continue;
-        s->nb[2 * sl->mask[0] + sl->end[0]] = sl->mask[1];
-        s->nbend[2 * sl->mask[0] + sl->end[0]] = sl->end[1];
-        s->nb[2 * sl->mask[1] + sl->end[1]] = sl->mask[0];
-        s->nbend[2 * sl->mask[1] + sl->end[1]] = sl->end[0];
+        int *sl = &s->slot[s->used[u]], f = *sl, g = s->second[f];
+        *sl = -1;
+        if (s->count[f] != 2 || f >> 1 == g >> 1)
+            continue; /* not exactly two, or both ends of one mask */
+        s->nb[f] = g >> 1, s->nbend[f] = g & 1;
+        s->nb[g] = f >> 1, s->nbend[g] = f & 1;
     }
 }
 
@@ -297,11 +333,13 @@ static void box_union(occ_node *n, const occ_node *a, const occ_node *b)
     n->z0 = tmin(a->z0, b->z0), n->z1 = tmax(a->z1, b->z1);
 }
 
-static int new_leaf(occ_tree *t, const sp_mask *src, seq_rec q, int chain)
+static int new_leaf(occ_tree *t, const sp_mask *src, const build_scratch *s, seq_rec q,
+                    int chain)
 {
     int pos = t->ntree++, id = t->nnode++;
     const sp_mask *m = &src[q.mask];
     t->mask[pos] = *m;
+    t->len[pos] = s->len[q.mask];
     occ_node *n = &t->node[id];
     memset(n, 0, sizeof *n);
     n->x0 = tmin(m->x0, m->x1), n->x1 = tmax(m->x0, m->x1);
@@ -312,7 +350,7 @@ static int new_leaf(occ_tree *t, const sp_mask *src, seq_rec q, int chain)
     if (chain) {
         double ax = q.flip ? m->x1 : m->x0, az = q.flip ? m->z1 : m->z0;
         double bx = q.flip ? m->x0 : m->x1, bz = q.flip ? m->z0 : m->z1;
-        n->ltot = mask_len(m);
+        n->ltot = s->len[q.mask];
         n->rep[0][0] = ax, n->rep[0][1] = az;
         n->rep[1][0] = bx, n->rep[1][1] = bz;
         int a_left = ax <= bx;
@@ -345,14 +383,14 @@ static int new_inner(occ_tree *t, int a, int b, int chain)
 }
 
 /* A balanced tree over seq[a .. b-1] of one chain (leaves in chain order). */
-static int build_chain(occ_tree *t, const sp_mask *src, const seq_rec *seq, int a, int b,
+static int build_chain(occ_tree *t, const sp_mask *src, const build_scratch *s, int a, int b,
                        int chain)
 {
     if (b - a == 1)
-        return new_leaf(t, src, seq[a], chain);
+        return new_leaf(t, src, s, s->seq[a], chain);
     int mid = a + (b - a) / 2;
-    int l = build_chain(t, src, seq, a, mid, chain);
-    int r = build_chain(t, src, seq, mid, b, chain);
+    int l = build_chain(t, src, s, a, mid, chain);
+    int r = build_chain(t, src, s, mid, b, chain);
     return new_inner(t, l, r, chain);
 }
 
@@ -372,16 +410,44 @@ static int cmp_cz(const void *pa, const void *pb)
     return a->start - b->start;
 }
 
+/* The positions first .. ntree-1 just built from seq (one item): their SoA
+ * ends, and for a chain its vertices in chain order (each shared end once,
+ * the very coordinates of the masks' ends). */
+static void chain_vertices(occ_tree *t, const sp_mask *src, const seq_rec *seq, int first,
+                           int chain)
+{
+    for (int pos = first; pos < t->ntree; pos++) {
+        const sp_mask *m = &t->mask[pos];
+        t->ax[pos] = m->x0, t->az[pos] = m->z0, t->bx[pos] = m->x1, t->bz[pos] = m->z1;
+        t->vfirst[pos] = -1;
+        t->runend[pos] = chain ? t->ntree : pos + 1;
+    }
+    if (!chain)
+        return;
+    for (int pos = first; pos < t->ntree; pos++) {
+        seq_rec q = seq[pos - first];
+        const sp_mask *m = &src[q.mask];
+        if (pos == first) { /* the entry vertex of the chain */
+            t->vx[t->nvert] = q.flip ? m->x1 : m->x0;
+            t->vz[t->nvert++] = q.flip ? m->z1 : m->z0;
+        }
+        t->vfirst[pos] = t->nvert - 1;
+        t->vx[t->nvert] = q.flip ? m->x0 : m->x1;
+        t->vz[t->nvert++] = q.flip ? m->z0 : m->z1;
+    }
+}
+
 /* Median split of items[a .. b-1]; depth is O(log n) since each split
  * halves the items and a chain's own tree is balanced. */
 static int build_items(occ_tree *t, const sp_mask *src, const build_scratch *s, item *it,
                        int a, int b)
 {
     if (b - a == 1) {
-        int first = t->ntree, id = build_chain(t, src, s->seq, it[a].start,
+        int first = t->ntree, id = build_chain(t, src, s, it[a].start,
                                                it[a].start + it[a].count, it[a].chain);
         for (int pos = first; pos < t->ntree; pos++) /* chain order: consecutive */
             t->link[pos] = it[a].chain && pos + 1 < t->ntree;
+        chain_vertices(t, src, s->seq + it[a].start, first, it[a].chain);
         return id;
     }
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, z0 = HUGE_VAL, z1 = -HUGE_VAL;
@@ -426,7 +492,7 @@ static void index_polygons(occ_tree *t)
 
 sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
 {
-    t->nmask = t->ntree = t->nnode = t->npp = 0;
+    t->nmask = t->ntree = t->nnode = t->npp = t->nvert = 0;
     t->root = -1;
     if (n <= 0)
         return SP_OK;
@@ -434,11 +500,12 @@ sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
         return SP_ERR_NOMEM;
     build_scratch *s = t->scratch;
     int nwild = 0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++) { /* each length computed once */
         const sp_mask *m = &masks[i];
+        s->len[i] = mask_len(m);
         if (wild(m))
             s->kind[i] = 0, nwild++;
-        else if (m->z0 <= 0 && m->z1 <= 0 && mask_len(m) > eps)
+        else if (m->z0 <= 0 && m->z1 <= 0 && s->len[i] > eps)
             s->kind[i] = 1;
         else
             s->kind[i] = 2;
@@ -450,9 +517,7 @@ sp_status occ_tree_build(occ_tree *t, const sp_mask *masks, int n, double eps)
     t->nmask = t->ntree;
     for (int i = 0; i < n; i++) /* wild masks after the tree's */
         if (s->kind[i] == 0)
-            t->link[t->nmask] = 0, t->mask[t->nmask++] = masks[i];
-    for (int p = 0; p < t->nmask; p++)
-        t->len[p] = mask_len(&t->mask[p]);
+            t->link[t->nmask] = 0, t->len[t->nmask] = s->len[i], t->mask[t->nmask++] = masks[i];
     index_polygons(t);
     (void)nwild;
     return SP_OK;

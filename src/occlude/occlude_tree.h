@@ -48,8 +48,22 @@ typedef struct occ_tree {
                          npp slots (a power of two)                          */
     int *ppnext;      /* next position of the same polygon, -1 at the end    */
     int npp;
+    /* By position, for the per-group tests of occlude_fast.c (contiguous
+     * arrays that vectorise):                                               */
+    double *ax, *az, *bx, *bz; /* the ends of mask[pos] (x0, z0, x1, z1)   */
+    int *vfirst;      /* tree positions of a chain: index in vx/vz of the
+                         vertex mask[pos] is entered by in chain order (its
+                         exit vertex follows: masks pos .. pos+k-1 of one
+                         chain have vertices vfirst[pos] .. vfirst[pos]+k);
+                         -1 for a lone mask that is in no chain             */
+    double *vx, *vz;  /* the chains' vertices, chain by chain               */
+    int *runend;      /* tree positions: the end of the run of linked masks
+                         holding pos (its chain's last position + 1; pos + 1
+                         for a lone mask)                                    */
+    int nvert;
     /* capacities and build scratch, reused from line to line */
     int cap_mask, cap_len, cap_link, cap_node, cap_pp, cap_ppnext, cap_scratch;
+    int cap_soa, cap_vert;
     void *scratch;
 } occ_tree;
 
