@@ -119,11 +119,12 @@
 /* A node of at most EMIT_K masks that the walk cannot skip hands all its
  * masks to the points as candidates instead of being walked further: near
  * the leaves a node costs the walk more than a few more candidate masks
- * cost the points (per point a case-2 mask is one projection).  12: since
- * the group-wide case-2 test is vectorised, 8, 12 and 16 time alike on one
- * bunny and 12-16 some 4 % faster than 8 on three bunnies (24 Dec). */
+ * cost the points (per point a case-2 mask is one projection).  8: with
+ * the group-wide case-2 test vectorised, 12 or 16 time alike on one bunny
+ * (10^5 points) and a few per cent faster on three bunnies, but 10 % slower
+ * at 10^6 points, where groups are full and candidates cost more (24 Dec). */
 #ifndef EMIT_K
-#define EMIT_K 12
+#define EMIT_K 8
 #endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
 #ifndef COHERENT_POINTS
