@@ -45,7 +45,7 @@ typedef struct build_scratch {
     int *slot;      /* 4 cap: the table of mask ends keyed by their exact
                        (x, z): the first end met there (2 mask + end), or
                        -1; all -1 between builds.  Ints, not the ends' data:
-                       16 KB at 512 masks, so that the probes stay in L1  */
+                       8 KB at 512 masks, so that the probes stay in L1   */
     int *used;      /* 2 cap: the slots a build filled (to scan and empty) */
     int *count;     /* 2 cap, per first end: the ends at its point         */
     int *second;    /* 2 cap, per first end: the second end there          */
