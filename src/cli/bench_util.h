@@ -52,6 +52,9 @@ sp_status sp_bench_one_object(sp_context *ctx, sp_scene *sc, const char *name,
  * as representation r, built in memory (cmd_bench_dense.c). */
 sp_status sp_bench_bunny_scene(sp_context *ctx, sp_representation r, sp_scene *sc);
 #define SP_BENCH_BUNNY_PATH "/usr/share/glmark2/models/bunny.obj"
+/* 1 when a and b hold the same points with the same regions (to 1e-9 mm)
+ * on every stride-th line (cmd_bench_occlude.c). */
+int sp_bench_same_output(const sp_pointset *a, const sp_pointset *b, int stride);
 /* Both kernels per instruction-set build on nl lines. */
 void sp_bench_kernel_builds(sp_context *ctx, const sp_display *d, const sp_pointset *ps,
                             int nl);

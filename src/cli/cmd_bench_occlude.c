@@ -12,6 +12,7 @@
  * the ratio of their times is printed.  A first untimed run warms the
  * thread pool.
  */
+#include "cli/bench_util.h"
 #include "cli/cli.h"
 
 #include <math.h>
@@ -29,12 +30,11 @@ static double now_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* 1 when a and b hold the same points with the same regions (1e-9 mm). */
-static int same_output(const sp_pointset *a, const sp_pointset *b)
+int sp_bench_same_output(const sp_pointset *a, const sp_pointset *b, int stride)
 {
     if (a->nlines != b->nlines)
         return 0;
-    for (int j = 0; j < a->nlines; j++) {
+    for (int j = 0; j < a->nlines; j += stride) {
         const sp_line *x = &a->lines[j], *y = &b->lines[j];
         if (x->count != y->count)
             return 0;
@@ -103,7 +103,7 @@ static int bench_one(sp_context *ctx, const char *name, const sp_display *d,
         timed_occlusion(ctx, d, &pts, &ms, &plain, quick ? 1 : 2, &b, &sb, &tb))
         goto done;
     failed = 0;
-    int agree = same_output(&a, &b);
+    int agree = sp_bench_same_output(&a, &b, 1);
     double lines = d->scanplanes;
     printf("  %-16s %6d polygons  %7.1f points/scanplane (%7.1f visible)  %6.1f masks/scanplane"
            "  slicing (stages 1-4) %7.2f ms\n",

@@ -20,6 +20,7 @@
  * the output point set (emitters + regions, in per-line arenas) and the
  * process's peak resident set.
  */
+#include "cli/bench_util.h"
 #include "cli/cli.h"
 
 #include <malloc.h>
@@ -187,29 +188,6 @@ static sp_status sample_lines(const sp_pointset *src, int stride, sp_pointset *o
     return st;
 }
 
-/* 1 when a and b hold the same points with the same regions (1e-9 mm) on
- * every stride-th line. */
-static int same_lines(const sp_pointset *a, const sp_pointset *b, int stride)
-{
-    if (a->nlines != b->nlines)
-        return 0;
-    for (int j = 0; j < a->nlines; j += stride) {
-        const sp_line *x = &a->lines[j], *y = &b->lines[j];
-        if (x->count != y->count)
-            return 0;
-        for (int i = 0; i < x->count; i++) {
-            const sp_emitter *e = &x->pts[i], *f = &y->pts[i];
-            if (e->x != f->x || e->z != f->z || e->nregions != f->nregions)
-                return 0;
-            for (int r = 0; r < e->nregions; r++)
-                if (fabs(e->regions[r].start - f->regions[r].start) > 1e-9 ||
-                    fabs(e->regions[r].end - f->regions[r].end) > 1e-9)
-                    return 0;
-        }
-    }
-    return 1;
-}
-
 /* Bytes of a point set's emitters and regions. */
 static size_t pointset_bytes(const sp_pointset *p)
 {
@@ -310,7 +288,7 @@ static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double dens
         size_t nm = 0;
         for (int j = 0; j < ms.nlines; j++)
             nm += (size_t)ms.lines[j].count;
-        int agree = same_lines(&fast, &pairs, stride);
+        int agree = sp_bench_same_output(&fast, &pairs, stride);
         bench_time f = stride > 1 ? t_fsub : t_fast;
         printf("  %s%s, %5.1f points/mm: %8zu points in, %8zu visible, %.0f masks/scanplane\n",
                lay->name, bunny ? "" : " (spheres: no bunny.obj)", density,
