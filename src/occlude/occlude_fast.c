@@ -742,14 +742,8 @@ static void sort_cands(occ_cand *c, int n)
 static sp_status make_runs(const occ_tree *t, thread_ws *w)
 {
     int n = w->ncand, *c = w->cand;
-    if (n > w->cap_run) {
-        int cap = w->cap_run ? w->cap_run : 64;
-        while (cap < n)
-            cap *= 2;
-        if (!OCC_GROW(w->run, cap))
-            return SP_ERR_NOMEM;
-        w->cap_run = cap;
-    }
+    if (!OCC_RESERVE(w->run, w->cap_run, n, 64))
+        return SP_ERR_NOMEM;
     w->nrun = 0;
     for (int i = 0; i < n;) {
         int k = i + 1;
@@ -771,14 +765,8 @@ static sp_status block_runs(const occ_tree *t, thread_ws *w, int nb)
     int n = 0;
     for (int q = 0; q < nb; q++)
         n += w->cb[q].cnt;
-    if (n > w->cap_run) {
-        int cap = w->cap_run ? w->cap_run : 64;
-        while (cap < n)
-            cap *= 2;
-        if (!OCC_GROW(w->run, cap))
-            return SP_ERR_NOMEM;
-        w->cap_run = cap;
-    }
+    if (!OCC_RESERVE(w->run, w->cap_run, n, 64))
+        return SP_ERR_NOMEM;
     w->ncand = n;
     int nr = 0;
     for (int q = 0; q < nb; q++) {
@@ -848,30 +836,15 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     int need = 0, longest = 0;
     for (int q = 0; q < w->nrun; q++)
         need += w->run[q].cnt, longest = w->run[q].cnt > longest ? w->run[q].cnt : longest;
-    if (2 * need > w->cap_v) {
-        int cap = w->cap_v ? w->cap_v : 256;
-        while (cap < 2 * need)
-            cap *= 2;
+    if (2 * need > w->cap_v) { /* three arrays of one capacity */
+        int cap = occ_capacity(w->cap_v, 256, 2 * need);
         if (!(OCC_GROW(w->vx, cap) && OCC_GROW(w->vz, cap) && OCC_GROW(w->pj, cap)))
             return SP_ERR_NOMEM;
         w->cap_v = cap;
     }
-    if (need > w->cap_run2) {
-        int cap = w->cap_run2 ? w->cap_run2 : 64;
-        while (cap < need)
-            cap *= 2;
-        if (!OCC_GROW(w->run2, cap))
-            return SP_ERR_NOMEM;
-        w->cap_run2 = cap;
-    }
-    if (longest > w->cap_flag) {
-        int cap = w->cap_flag ? w->cap_flag : 64;
-        while (cap < longest)
-            cap *= 2;
-        if (!OCC_GROW(w->flag, cap))
-            return SP_ERR_NOMEM;
-        w->cap_flag = cap;
-    }
+    if (!OCC_RESERVE(w->run2, w->cap_run2, need, 64) ||
+        !OCC_RESERVE(w->flag, w->cap_flag, longest, 64))
+        return SP_ERR_NOMEM;
     int n = 0;
     w->nv = 0;
     unsigned char *f = w->flag;

@@ -179,4 +179,27 @@ static inline int occ_grow_(void *parr, size_t n, size_t size)
     return 1;
 }
 
+/* The capacity for n elements, doubling from cap (or min0 when 0). */
+static inline int occ_capacity(int cap, int min0, int n)
+{
+    int c = cap ? cap : min0;
+    while (c < n)
+        c *= 2;
+    return c;
+}
+
+/* arr holds at least n elements (its capacity in cap, grown by doubling
+ * from min0); 0 when out of memory, arr and cap unchanged. */
+#define OCC_RESERVE(arr, cap, n, min0) occ_reserve_(&(arr), &(cap), (n), (min0), sizeof *(arr))
+static inline int occ_reserve_(void *parr, int *cap, int n, int min0, size_t size)
+{
+    if (n <= *cap)
+        return 1;
+    int c = occ_capacity(*cap, min0, n);
+    if (!occ_grow_(parr, (size_t)c, size))
+        return 0;
+    *cap = c;
+    return 1;
+}
+
 #endif
