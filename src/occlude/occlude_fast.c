@@ -103,6 +103,7 @@
 #include "occlude/occlude_internal.h"
 #include "occlude/occlude_tree.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -127,6 +128,12 @@
 #define EMIT_K 8
 #endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
+/* The grid of a group's slow masks against its points (slow_grid) holds
+ * at most this many cells (192 KB), more points than that allows being
+ * taken in turns; but always one point's column. */
+#ifndef GRID_MAX
+#define GRID_MAX 8192
+#endif
 #ifndef COHERENT_POINTS
 #define COHERENT_POINTS 8 /* input order kept when its groups average this many */
 #endif
@@ -181,7 +188,10 @@ typedef struct occ_cand {
  * chain (or one mask). */
 typedef struct occ_run {
     int pos, cnt;
-    int v0; /* fast runs (prepare_runs): vertices w->vx/vz[v0 .. v0+cnt]; else -1 */
+    int v0, nv; /* fast runs (prepare_runs): the nv vertices w->vx/vz[v0 ..
+                   v0+nv-1] that can give the least or greatest projection
+                   (extreme_vertices); v0 -1 for the others */
+    int sl;     /* the others ("slow"): their first row in the group's grid */
 } occ_run;
 
 /* Per thread: reusable scratch. */
@@ -193,8 +203,20 @@ typedef struct thread_ws {
                              their projections from the point at hand    */
     int nv, cap_v;
     int *stack, *cand, *own;
-    unsigned char *flag; /* per mask of a run: case 2 for the group (prepare_runs) */
-    int cap_flag;
+    /* flags of 8 bytes, like the doubles they are computed from: one
+     * vector width for the whole loop, so that the short loops of a group
+     * (tens of masks) run vectorised, not in a scalar remainder */
+    long long *flag; /* per mask of a run: case 2 for the group (prepare_runs) */
+    long long *keep; /* per vertex of a fast piece (extreme_vertices) */
+    int cap_flag, cap_keep;
+    /* The grid (slow_grid): the group's points as columns (sources and
+     * polygons), its slow masks as rows (ns of them, in piece order), and
+     * per mask and point its class (slow_kind bits) and the projections
+     * of its ends, at [row * gnp + column]; grid 0 when not computed. */
+    double *gpx, *gpz, *gpa, *gpb;
+    long long *gq0, *gq1, *gkind; /* 8 bytes like the doubles: one vector
+                                      width for the whole loop (grid_row) */
+    int ns, gnp, cap_gp, cap_grid;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
@@ -749,7 +771,7 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i, -1};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1, 0, 0};
         i = k;
     }
     return SP_OK;
@@ -777,7 +799,7 @@ static sp_status block_runs(const occ_tree *t, thread_ws *w, int nb)
             if (last && last->pos + last->cnt == p && t->link[p - 1])
                 last->cnt += stop - p;
             else
-                w->run[nr++] = (occ_run){p, stop - p, -1};
+                w->run[nr++] = (occ_run){p, stop - p, -1, 0, 0};
             p = stop;
         }
     }
@@ -806,25 +828,100 @@ static int holds_own_range(const grp_ctx *g, int lo, int hi)
  * value at the centre plus or minus its gradient's components along the
  * axes times the half-extents; the margin covers the rounding of these
  * evaluations and of the per-point one (scale bounds the terms'
- * magnitudes).  Branch-free over the tree's arrays of mask ends, so that
- * it vectorises (a group tests some 50 candidate masks). */
+ * magnitudes).  flag[k] = 2 when both its ends are at or behind every
+ * point (case 1 for all: no shadow), else 0.  Branch-free over the tree's
+ * arrays of mask ends, so that it vectorises (a group tests some 50
+ * candidate masks). */
 OCC_CLONES static void case2_flags(const occ_tree *t, const grp_ctx *g, int pos, int n,
-                                   unsigned char *restrict flag)
+                                   long long *restrict flag)
 {
     const double *restrict AX = t->ax + pos, *restrict AZ = t->az + pos;
     const double *restrict BX = t->bx + pos, *restrict BZ = t->bz + pos;
     const double *restrict LEN = t->len + pos;
     double rz1 = g->rz1, eps = g->eps, rcx = g->rcx, rcz = g->rcz, rux = g->rux, ruz = g->ruz;
-    double rhu = g->rhu, rhv = g->rhv, r = g->rhu + g->rhv;
+    double rhu = g->rhu, rhv = g->rhv, r = g->rhu + g->rhv, gz0 = g->gz0;
     for (int k = 0; k < n; k++) {
         double ax = AX[k], az = AZ[k], bx = BX[k], bz = BZ[k], len = LEN[k];
-        int front = (az > rz1) & (bz > rz1) & (az <= 0) & (bz <= 0) & (len > eps);
+        long long front = (az > rz1) & (bz > rz1) & (az <= 0) & (bz <= 0) & (len > eps);
+        long long behind = (az <= gz0) & (bz <= gz0);
         double ex = bx - ax, ez = bz - az, dx = rcx - ax, dz = rcz - az;
         double c = ex * dz - ez * dx;
         double var = rhu * fabs(ex * ruz - ez * rux) + rhv * fabs(ex * rux + ez * ruz);
         double scale = fabs(ex) * (fabs(dz) + r) + fabs(ez) * (fabs(dx) + r);
-        flag[k] = (unsigned char)(front & (fabs(c) - var > 2 * eps * len + 1e-12 * scale));
+        flag[k] = (front & (fabs(c) - var > 2 * eps * len + 1e-12 * scale)) | behind << 1;
     }
+}
+
+/* keep[k] = 0 when vertex k of a fast piece can give neither the least nor
+ * the greatest projection from any point of the group's rectangle: when
+ * for every point P of it the projection of vertex k exceeds that of vertex
+ * (ax, az) and falls short of that of (bx, bz), each by more than the
+ * rounding of both.  For V, W strictly in front of P,
+ *     proj(V) - proj(W) = -pz c(P) / ((vz - pz)(wz - pz)),
+ *     c(P) = (vx - px)(wz - pz) - (wx - px)(vz - pz),
+ * and c is affine in P: over the rectangle it lies within its value at the
+ * centre plus or minus its gradient's components along the axes times the
+ * half-extents (as in case2_flags, with a margin for the rounding of these
+ * evaluations).  c >= need makes the difference exceed 2e-12 s, a thousand
+ * times the rounding of two evaluations of occ_project (each within
+ * 1e-15 s, s bounding |px| and |proj|), since -pz >= -rz1 and vz - pz,
+ * wz - pz <= -rz0 over the rectangle.  Branch-free, so that it vectorises. */
+OCC_CLONES static void extreme_flags(const grp_ctx *g, const double *restrict vx,
+                                     const double *restrict vz, int n, double ax, double az,
+                                     double bx, double bz, double need,
+                                     long long *restrict keep)
+{
+    double cx = g->rcx, cz = g->rcz, ux = g->rux, uz = g->ruz, hu = g->rhu, hv = g->rhv;
+    double dax = ax - cx, daz = az - cz, dbx = bx - cx, dbz = bz - cz;
+    for (int k = 0; k < n; k++) {
+        double dvx = vx[k] - cx, dvz = vz[k] - cz;
+        /* c(P) for (V, A): V beyond A everywhere when c - var - err > need */
+        double c1 = dvx * daz - dax * dvz, gx1 = dvz - daz, gz1 = dax - dvx;
+        double var1 = hu * fabs(gx1 * ux + gz1 * uz) + hv * fabs(gz1 * ux - gx1 * uz);
+        double m1 = c1 - var1 - 1e-12 * (fabs(dvx * daz) + fabs(dax * dvz) + var1);
+        /* c(P) for (B, V): B beyond V everywhere */
+        double c2 = dbx * dvz - dvx * dbz, gx2 = dbz - dvz, gz2 = dvx - dbx;
+        double var2 = hu * fabs(gx2 * ux + gz2 * uz) + hv * fabs(gz2 * ux - gx2 * uz);
+        double m2 = c2 - var2 - 1e-12 * (fabs(dbx * dvz) + fabs(dvx * dbz) + var2);
+        keep[k] = !((m1 > need) & (m2 > need));
+    }
+}
+
+/* Compacts the vertices vx/vz[0..n-1] of a fast piece (every one strictly
+ * in front of every point of the group) to those that can give the least
+ * or the greatest projection from some point of the group (extreme_flags,
+ * against the vertices of least and greatest projection from the centre).
+ * The least and greatest over the kept vertices are those over all, the
+ * very same values, so a point's min_max takes a handful of projections
+ * instead of the piece's every vertex; their order does not matter.  pj:
+ * scratch of n doubles, keep of n bytes.  Returns how many are kept. */
+static int extreme_vertices(const grp_ctx *g, double *restrict vx, double *restrict vz, int n,
+                            double *restrict pj, long long *restrict keep)
+{
+    if (n <= 4 || !(g->rz1 < 0))
+        return n;
+    project_all(g->rcx, g->rcz, vx, vz, pj, n);
+    int imin = 0, imax = 0;
+    double xv = 0, zmin = HUGE_VAL; /* max |vx|, min vz */
+    for (int k = 0; k < n; k++) {
+        imin = pj[k] < pj[imin] ? k : imin, imax = pj[k] > pj[imax] ? k : imax;
+        xv = dmax(xv, fabs(vx[k])), zmin = dmin(zmin, vz[k]);
+    }
+    double rz0 = dmin(dmin(g->rz[0], g->rz[1]), dmin(g->rz[2], g->rz[3]));
+    double xr = dmax(dmax(fabs(g->rx[0]), fabs(g->rx[1])), dmax(fabs(g->rx[2]), fabs(g->rx[3])));
+    /* |proj| <= |px| + |vx - px| (-pz) / (vz - pz), and vz - pz >= min vz - rz1 */
+    double s = xr + (xv + xr) * -rz0 / (zmin - g->rz1);
+    double need = 2e-12 * s * rz0 * rz0 / -g->rz1;
+    if (!(need < HUGE_VAL))
+        return n;
+    extreme_flags(g, vx, vz, n, vx[imin], vz[imin], vx[imax], vz[imax], need, keep);
+    keep[imin] = keep[imax] = 1;
+    int m = 0;
+    for (int k = 0; k < n; k++) {
+        vx[m] = vx[k], vz[m] = vz[k];
+        m += keep[k];
+    }
+    return m;
 }
 
 /* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
@@ -843,28 +940,38 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         w->cap_v = cap;
     }
     if (!OCC_RESERVE(w->run2, w->cap_run2, need, 64) ||
-        !OCC_RESERVE(w->flag, w->cap_flag, longest, 64))
+        !OCC_RESERVE(w->flag, w->cap_flag, longest, 64) ||
+        !OCC_RESERVE(w->keep, w->cap_keep, longest + 1, 64))
         return SP_ERR_NOMEM;
     int n = 0;
-    w->nv = 0;
-    unsigned char *f = w->flag;
+    w->nv = w->ns = 0;
+    long long *f = w->flag;
     for (int q = 0; q < w->nrun; q++) {
         const occ_run *r = &w->run[q];
         case2_flags(t, g, r->pos, r->cnt, f);
         if (holds_own_range(g, r->pos, r->pos + r->cnt))
             for (int k = 0; k < r->cnt; k++)
-                f[k] &= (unsigned char)!holds_own_range(g, r->pos + k, r->pos + k + 1);
+                if (f[k] == 1 && holds_own_range(g, r->pos + k, r->pos + k + 1))
+                    f[k] = 0;
         for (int i = 0; i < r->cnt;) {
             int k = i + 1;
             while (k < r->cnt && f[k] == f[i])
                 k++;
-            occ_run piece = {r->pos + i, k - i, -1};
+            occ_run piece = {r->pos + i, k - i, -1, 0, w->ns};
+            if (f[i] == 2) { /* behind every point: no shadow (a gap in the run) */
+                i = k;
+                continue;
+            }
             if (f[i]) { /* case 2 masks are chain masks: vfirst >= 0 */
                 int v = t->vfirst[r->pos + i];
                 memcpy(w->vx + w->nv, t->vx + v, (size_t)(k - i + 1) * sizeof *w->vx);
                 memcpy(w->vz + w->nv, t->vz + v, (size_t)(k - i + 1) * sizeof *w->vz);
                 piece.v0 = w->nv;
-                w->nv += k - i + 1;
+                piece.nv = extreme_vertices(g, w->vx + w->nv, w->vz + w->nv, k - i + 1, w->pj,
+                                             w->keep);
+                w->nv += piece.nv;
+            } else {
+                w->ns += piece.cnt;
             }
             w->run2[n++] = piece;
             i = k;
@@ -1098,34 +1205,110 @@ static int input_gaps_one(const sp_emitter *e, double h0, double h1, sp_extent g
     return n;
 }
 
-/* Adds the shadows of the piece mask[pos .. pos+cnt-1] (consecutive masks
- * of one chain, sharing their ends bit for bit) from point p to the union,
- * each by the rules of occ_shadow_len, except that the shadows of
- * consecutive case-2 masks (both ends strictly in front of p and at
- * z <= 0, not collinear, not p's own) go in as one interval: they abut at
- * the projections of their shared ends, so their union is [min, max] of
- * the very projections occ_shadow_len computes, clipped to [h0, h1] like
- * each of them.  *own counts p's own masks (skipped).  Returns 1 when p
- * is hidden, 0 when not (yet), -1 when out of memory. */
-static int piece_shadows(const occ_tree *t, const sp_emitter *e, const occ_pt *p, int pos,
-                         int cnt, double h0, double h1, double eps, double tol, thread_ws *w,
-                         occ_union *u, int *own)
+static sp_status finish_point(thread_ws *w, const occ_pt *p, double tol, occ_res *r, int buf);
+
+/* Bits of a mask's class for one point, by the tests of piece_shadows in
+ * their order: one of the point's own polygons (skipped); case 2 of
+ * occ_shadow_len (its shadow is the interval between its projected ends);
+ * case 1, both ends at or behind the point (no shadow); none set: any
+ * other case (occ_shadow_len decides). */
+enum { SK_OWN = 1, SK_CASE2 = 2, SK_NONE = 4 };
+
+/* One row of the grid: the class bits of mask (ax, az)-(bx, bz) (length
+ * len, polygon poly) for each of the group's np points (px, pz, polygons
+ * q0, q1), and the projections of its ends, by the very operations of
+ * piece_shadows and occ_project (lanes that are not case 2 never read
+ * theirs: a division by zero there is harmless).  Branch-free across the
+ * points, so that it vectorises. */
+OCC_CLONES static void grid_row(const double *restrict px, const double *restrict pz,
+                                const long long *restrict q0, const long long *restrict q1,
+                                int np, const sp_mask *m, double len, double eps,
+                                long long *restrict kind, double *restrict pa,
+                                double *restrict pb)
 {
-    double px = p->px, pz = p->pz, lo = HUGE_VAL, hi = -HUGE_VAL, s0, s1;
-    int hidden = 0;
-    for (int i = pos; i <= pos + cnt && !hidden; i++) {
-        const sp_mask *m = i < pos + cnt ? &t->mask[i] : NULL;
-        int skip = m && occ_own_mask(e, m);
-        *own += skip;
-        if (m && !skip) {
-            double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1, len = t->len[i];
-            if (az > pz && bz > pz && az <= 0 && bz <= 0 && len > eps &&
-                !(fabs((bx - ax) * (pz - az) - (bz - az) * (px - ax)) <= eps * len)) {
-                double pa = occ_project(px, pz, ax, az), pb = occ_project(px, pz, bx, bz);
-                lo = dmin(lo, dmin(pa, pb));
-                hi = dmax(hi, dmax(pa, pb));
-                continue; /* the case-2 stretch goes on */
-            }
+    double ax = m->x0, az = m->z0, bx = m->x1, bz = m->z1;
+    long long poly = m->polygon;
+    for (int i = 0; i < np; i++) {
+        double x = px[i], z = pz[i];
+        long long own = (poly >= 0) & ((poly == q0[i]) | (poly == q1[i]));
+        long long lined = fabs((bx - ax) * (z - az) - (bz - az) * (x - ax)) <= eps * len;
+        long long c2 = (az > z) & (bz > z) & (az <= 0) & (bz <= 0) & (len > eps) & !lined;
+        long long c1 = (az <= z) & (bz <= z);
+        pa[i] = x + (ax - x) * (-z) / (az - z);
+        pb[i] = x + (bx - x) * (-z) / (bz - z);
+        kind[i] = own | c2 << 1 | c1 << 2;
+    }
+}
+
+/* Room for np points and ns masks in the grid. */
+static sp_status grid_reserve(thread_ws *w, int np, int ns)
+{
+    if (np > w->cap_gp) {
+        int c = occ_capacity(w->cap_gp, 64, np);
+        if (!(OCC_GROW(w->gpx, c) && OCC_GROW(w->gpz, c) && OCC_GROW(w->gq0, c) &&
+              OCC_GROW(w->gq1, c)))
+            return SP_ERR_NOMEM;
+        w->cap_gp = c;
+    }
+    if ((long)ns * np > w->cap_grid) {
+        if ((long)ns * np > INT_MAX / 2)
+            return SP_ERR_NOMEM;
+        int c = occ_capacity(w->cap_grid, 1024, ns * np);
+        if (!(OCC_GROW(w->gpa, c) && OCC_GROW(w->gpb, c) && OCC_GROW(w->gkind, c)))
+            return SP_ERR_NOMEM;
+        w->cap_grid = c;
+    }
+    return SP_OK;
+}
+
+/* Column k of the grid: point i of the line. */
+static void grid_point(const line_ws *L, const sp_line *pts, int i, thread_ws *w, int k)
+{
+    w->gpx[k] = L->pt[i].px, w->gpz[k] = L->pt[i].pz;
+    w->gq0[k] = pts->pts[i].polygon[0], w->gq1[k] = pts->pts[i].polygon[1];
+}
+
+/* The grid of the np points in w->gpx.. (its columns): the slow masks (the
+ * runs' pieces that are not fast, in order) against them, one vectorised
+ * row per mask, instead of every point testing every mask in turn. */
+static void slow_grid(const occ_tree *t, double eps, int np, thread_ws *w)
+{
+    w->gnp = np;
+    for (int q = 0; q < w->nrun; q++) {
+        const occ_run *r = &w->run[q];
+        if (r->v0 >= 0)
+            continue;
+        for (int k = 0; k < r->cnt; k++) {
+            size_t at = (size_t)(r->sl + k) * np;
+            grid_row(w->gpx, w->gpz, w->gq0, w->gq1, np, &t->mask[r->pos + k],
+                     t->len[r->pos + k], eps, w->gkind + at, w->gpa + at, w->gpb + at);
+        }
+    }
+}
+
+/* Adds the shadows of the slow piece r (masks mask[pos .. pos+cnt-1],
+ * consecutive masks of one chain sharing their ends bit for bit) from point
+ * p to the union, each by the rules of occ_shadow_len, from column col of
+ * the grid (the classes and projections of the very tests and operations
+ * of occ_shadow_len), except that the shadows of consecutive case-2 masks go
+ * in as one interval: they abut at the projections of their shared ends, so
+ * their union is [min, max] of those projections, clipped to [h0, h1] like
+ * each of them.  *own counts p's own masks (skipped).  Returns 1 when p is
+ * hidden, 0 when not (yet), -1 when out of memory. */
+static int grid_shadows(const occ_tree *t, const occ_pt *p, const occ_run *r, int col,
+                        double h0, double h1, double eps, double tol, thread_ws *w,
+                        occ_union *u, int *own)
+{
+    double lo = HUGE_VAL, hi = -HUGE_VAL, s0, s1;
+    int hidden = 0, np = w->gnp;
+    size_t at = (size_t)r->sl * np + col;
+    for (int k = 0; k <= r->cnt && !hidden; k++, at += np) {
+        int f = k < r->cnt ? w->gkind[at] : SK_NONE; /* past the end: closes the stretch */
+        if (f == SK_CASE2) { /* not own, case 2 */
+            double pa = w->gpa[at], pb = w->gpb[at];
+            lo = dmin(lo, dmin(pa, pb));
+            hi = dmax(hi, dmax(pa, pb));
+            continue; /* the case-2 stretch goes on */
         }
         if (lo <= hi) { /* the case-2 stretch ends here */
             s0 = lo < h0 ? h0 : lo;
@@ -1134,18 +1317,19 @@ static int piece_shadows(const occ_tree *t, const sp_emitter *e, const occ_pt *p
             if (s1 > s0 && (hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol)))
                 break;
         }
-        if (m && !skip && occ_shadow_len(px, pz, m, t->len[i], h0, h1, eps, &s0, &s1))
+        *own += f & SK_OWN;
+        if (!(f & (SK_OWN | SK_NONE)) &&
+            occ_shadow_len(p->px, p->pz, &t->mask[r->pos + k], t->len[r->pos + k], h0, h1, eps,
+                           &s0, &s1))
             hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol);
     }
     return hidden;
 }
 
-static sp_status finish_point(thread_ws *w, const occ_pt *p, double tol, occ_res *r, int buf);
-
 /* Stages 5-7 for one point from the group's certain list and candidate
  * runs (w->run: maximal runs of consecutive chain masks among the
  * candidates; a lone mask is a run of one). */
-static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt *p,
+static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt *p, int col,
                             double h0, double h1, const sp_occlude_opts *o, thread_ws *w,
                             occ_res *r, int buf)
 {
@@ -1199,7 +1383,7 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         tests += (size_t)cnt;
         if (q < w->nrun && w->run[q].v0 >= 0) { /* case 2 for the whole group */
             double lo, hi;
-            min_max(pj + w->run[q].v0, cnt + 1, &lo, &hi);
+            min_max(pj + w->run[q].v0, w->run[q].nv, &lo, &hi);
             s0 = lo < h0 ? h0 : lo;
             s1 = hi > h1 ? h1 : hi;
             if (s1 > s0 && (hidden = union_add(w, &u, s0, s1, p->lo, p->hi, tol)) < 0)
@@ -1208,7 +1392,7 @@ static sp_status eval_point(const occ_tree *t, const sp_emitter *e, const occ_pt
         }
         if (q < w->nrun) { /* consecutive masks of one chain */
             int own = 0;
-            if ((hidden = piece_shadows(t, e, p, pos, cnt, h0, h1, eps, tol, w, &u, &own)) < 0)
+            if ((hidden = grid_shadows(t, p, &w->run[q], col, h0, h1, eps, tol, w, &u, &own)) < 0)
                 return SP_ERR_NOMEM;
             tests -= (size_t)own;
             continue;
@@ -1263,9 +1447,15 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
         w->cand[w->ncand++] = k;
     if (make_runs(t, w))
         return SP_ERR_NOMEM;
-    w->nv = 0; /* no run is fast: no group */
+    w->nv = w->ns = 0; /* no run is fast: no group */
+    for (int q = 0; q < w->nrun; q++)
+        w->run[q].sl = w->ns, w->ns += w->run[q].cnt;
+    if (grid_reserve(w, 1, w->ns))
+        return SP_ERR_NOMEM;
+    w->gpx[0] = p->px, w->gpz[0] = p->pz, w->gq0[0] = e->polygon[0], w->gq1[0] = e->polygon[1];
+    slow_grid(t, o->geom_eps_mm, 1, w);
     sp_extents_clear(&w->ug);
-    return eval_point(t, e, p, h0, h1, o, w, r, buf);
+    return eval_point(t, e, p, 0, h0, h1, o, w, r, buf);
 }
 
 static sp_status process_groups(const sp_display *d, const sp_line *pts,
@@ -1280,10 +1470,22 @@ static sp_status process_groups(const sp_display *d, const sp_line *pts,
         sp_status st = group_setup(L, pts, g, h0, h1, o, w, &gc);
         if (!st)
             st = walk(&L->tree, &gc, w);
+        /* the points in turns of at most GRID_MAX cells of the grid */
+        int turn = w->ns == 0 ? g->count : w->ns < GRID_MAX ? GRID_MAX / w->ns : 1;
+        turn = turn < g->count ? turn : g->count;
+        if (!st)
+            st = grid_reserve(w, turn, w->ns);
         w->c.groups++;
-        for (int k = 0; k < g->count && !st; k++) {
-            int i = L->keys[g->first + k].i;
-            st = eval_point(&L->tree, &pts->pts[i], &L->pt[i], h0, h1, o, w, &L->res[i], buf);
+        for (int k0 = 0; k0 < g->count && !st; k0 += turn) {
+            int k1 = k0 + turn < g->count ? k0 + turn : g->count;
+            for (int k = k0; k < k1; k++)
+                grid_point(L, pts, L->keys[g->first + k].i, w, k - k0);
+            slow_grid(&L->tree, o->geom_eps_mm, k1 - k0, w);
+            for (int k = k0; k < k1 && !st; k++) {
+                int i = L->keys[g->first + k].i;
+                st = eval_point(&L->tree, &pts->pts[i], &L->pt[i], k - k0, h0, h1, o, w,
+                                &L->res[i], buf);
+            }
         }
         if (st)
             return st;
@@ -1396,6 +1598,14 @@ static void thread_ws_free(thread_ws *w)
     free(w->sh);
     free(w->own);
     free(w->flag);
+    free(w->keep);
+    free(w->gpx);
+    free(w->gpz);
+    free(w->gpa);
+    free(w->gpb);
+    free(w->gq0);
+    free(w->gq1);
+    free(w->gkind);
     free(w->rb);
     sp_extents_free(&w->ug);
     sp_extents_free(&w->occ);
@@ -1410,7 +1620,9 @@ static size_t thread_ws_bytes(const thread_ws *w)
     size_t b = sizeof *w + (size_t)(w->cap_stack + w->cap_cand + w->cap_own) * sizeof(int) +
                (size_t)w->cap_cb * sizeof(occ_cand) + (size_t)w->cap_sh * sizeof(sp_extent) +
                (size_t)(w->cap_run + w->cap_run2) * sizeof(occ_run) +
-               3 * (size_t)w->cap_v * sizeof(double) + (size_t)w->cap_flag +
+               3 * (size_t)w->cap_v * sizeof(double) + (size_t)(w->cap_flag + w->cap_keep) * sizeof(long long) +
+               (size_t)w->cap_gp * (2 * sizeof(double) + 2 * sizeof(long long)) +
+               (size_t)w->cap_grid * (2 * sizeof(double) + sizeof(long long)) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
