@@ -16,6 +16,9 @@
  * seconds) runs on every 8th scanplane and its output is compared with the
  * fast path's on those lines, and the fast path is timed on the same lines
  * for the ratio (`--occlusion-large`: the all-pairs loop on the whole frame).
+ * The two loops are timed in turns (time_in_turns): this VM's speed drifts
+ * by up to 1.5x within seconds, and blocks of repeats of one loop then of
+ * the other gave ratios that swung by 20 % from run to run.
  * Memory: the fast path's peak scratch (sp_occlude_stats.scratch_bytes),
  * the output point set (emitters + regions, in per-line arenas) and the
  * process's peak resident set.
@@ -201,40 +204,62 @@ static size_t pointset_bytes(const sp_pointset *p)
     return n;
 }
 
-/* Best of reps runs of sp_occlude_lines (fast or all-pairs) after one
- * cold run (fresh pages for the output, best->cold_cpu); the last run's
- * output in *out (freed first), its stats in *sto.  The repetitions run
- * with the allocator warm: memory freed by one (the previous output) is
- * reused by the next, as in consecutive frames of a render.  On this VM a
- * first touch of a fresh 4 KiB page costs 7-14 us, which for the ~17 MB
- * output of 10^5 points is ~40 ms, paid alike by both loops (docs/occlude.md
- * "Dense occlusion"). */
-static sp_status time_occlusion(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
-                                const sp_maskset *ms, int fast, int reps, sp_pointset *out,
-                                sp_occlude_stats *sto, bench_time *best)
+/* One run of sp_occlude_lines (fast or all-pairs) into *out (freed first),
+ * its stats in *sto, folded into *t: best wall and CPU seconds, or with
+ * cold the CPU seconds of a run after the allocator returned its free
+ * memory to the kernel (malloc_trim), so that the output lands on fresh
+ * pages.  The other runs have the allocator warm: memory freed by one (the
+ * previous output) is reused by the next, as in consecutive frames of a
+ * render.  On this VM a first touch of a fresh 4 KiB page costs 7-14 us,
+ * which for the ~17 MB output of 10^5 points is ~40 ms, paid alike by both
+ * loops (docs/occlude.md "Dense occlusion"). */
+static sp_status occlusion_run(sp_context *ctx, const sp_display *d, const sp_pointset *pts,
+                               const sp_maskset *ms, int fast, int cold, sp_pointset *out,
+                               sp_occlude_stats *sto, bench_time *t)
 {
     sp_occlude_opts o;
     sp_occlude_opts_default(&o);
     o.accelerate = fast;
-    best->wall = best->cpu = HUGE_VAL;
-    for (int r = -1; r < reps; r++) {
-        sp_pointset_free(out);
-        memset(sto, 0, sizeof *sto);
-        if (r < 0)
-            malloc_trim(0);
-        double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-        sp_status st = sp_occlude_lines(ctx, d, pts, ms, &o, out, sto);
-        double t = clock_s(CLOCK_MONOTONIC) - t0, c = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
-        if (st)
-            return st;
-        if (r < 0) {
-            best->cold_cpu = c;
-            continue;
-        }
-        best->wall = fmin(best->wall, t);
-        best->cpu = fmin(best->cpu, c);
+    sp_pointset_free(out);
+    memset(sto, 0, sizeof *sto);
+    if (cold)
+        malloc_trim(0);
+    double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    sp_status st = sp_occlude_lines(ctx, d, pts, ms, &o, out, sto);
+    double w = clock_s(CLOCK_MONOTONIC) - t0, c = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    if (st)
+        return st;
+    if (cold) {
+        t->cold_cpu = c;
+    } else {
+        t->wall = fmin(t->wall, w);
+        t->cpu = fmin(t->cpu, c);
     }
     return SP_OK;
+}
+
+/* The fast path (on fpts) and the all-pairs loop (on ppts) timed in turns:
+ * one cold run each, then `rounds` times fast_reps fast runs and one
+ * all-pairs run (seconds each), so that a slow spell of the machine (this
+ * VM's speed varies 1.5x from one second to the next) weighs on both; best
+ * of each.  Outputs and stats of the last runs in *fout, *pout, *fs, *ps. */
+static sp_status time_in_turns(sp_context *ctx, const sp_display *d, const sp_pointset *fpts,
+                               const sp_pointset *ppts, const sp_maskset *ms, int rounds,
+                               int fast_reps, sp_pointset *fout, sp_pointset *pout,
+                               sp_occlude_stats *fs, sp_occlude_stats *ps, bench_time *tf,
+                               bench_time *tp)
+{
+    *tf = *tp = (bench_time){HUGE_VAL, HUGE_VAL, 0};
+    sp_status st = occlusion_run(ctx, d, fpts, ms, 1, 1, fout, fs, tf);
+    if (!st)
+        st = occlusion_run(ctx, d, ppts, ms, 0, 1, pout, ps, tp);
+    for (int r = 0; r < rounds && !st; r++) {
+        for (int k = 0; k < fast_reps && !st; k++)
+            st = occlusion_run(ctx, d, fpts, ms, 1, 0, fout, fs, tf);
+        if (!st)
+            st = occlusion_run(ctx, d, ppts, ms, 0, 0, pout, ps, tp);
+    }
+    return st;
 }
 
 /* Points entering occlusion at `density`, and the masks. */
@@ -259,7 +284,7 @@ static sp_status count_at(sp_context *ctx, const dense_layout *lay, double densi
 /* One row: layout lay at `density`; all-pairs on every stride-th line
  * (stride 1: the whole frame). */
 static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double density, int stride,
-                           int reps)
+                           int rounds)
 {
     sp_scene sc;
     sp_pointset pts, fast, pairs, sub, fsub;
@@ -271,17 +296,19 @@ static int bench_dense_row(sp_context *ctx, const dense_layout *lay, double dens
     if (dense_scene(ctx, lay, density, &bunny, &sc))
         return sp_cli_error(ctx);
     const sp_display *d = &sc.display;
-    bench_time t_fast, t_pairs, t_fsub = {0, 0, 0};
+    bench_time t_fast = {HUGE_VAL, HUGE_VAL, 0}, t_pairs = {0, 0, 0}, t_fsub = {0, 0, 0};
     sp_status st = dense_input(ctx, &sc, &pts, &ms);
-    if (!st)
-        st = time_occlusion(ctx, d, &pts, &ms, 1, reps, &fast, &sf, &t_fast);
-    const sp_pointset *ref = &pts;
-    if (!st && stride > 1 && !(st = sample_lines(&pts, stride, &sub))) {
-        ref = &sub;
-        st = time_occlusion(ctx, d, &sub, &ms, 1, reps, &fsub, &ss, &t_fsub);
+    if (stride == 1) { /* the whole frame, in turns */
+        if (!st)
+            st = time_in_turns(ctx, d, &pts, &pts, &ms, rounds, 3, &fast, &pairs, &sf, &sp,
+                               &t_fast, &t_pairs);
+    } else { /* the whole frame fast; the sampled lines in turns */
+        for (int r = -1; r < rounds && !st; r++)
+            st = occlusion_run(ctx, d, &pts, &ms, 1, r < 0, &fast, &sf, &t_fast);
+        if (!st && !(st = sample_lines(&pts, stride, &sub)))
+            st = time_in_turns(ctx, d, &sub, &sub, &ms, rounds, 3, &fsub, &pairs, &ss, &sp,
+                               &t_fsub, &t_pairs);
     }
-    if (!st) /* the reference: fewer repeats (seconds each) */
-        st = time_occlusion(ctx, d, ref, &ms, 0, reps > 1 ? 2 : 1, &pairs, &sp, &t_pairs);
     if (st) {
         rc = sp_cli_error(ctx);
     } else {
@@ -319,11 +346,13 @@ int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
 {
     /* (layout, points entering occlusion); quick: a tenth of the points */
     static const struct { int layout; double points; } rows[3] = {{0, 1e5}, {1, 1e5}, {0, 1e6}};
-    printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, %s; "
-           "allocator warm between repetitions, plus one cold run each):\n",
-           sp_context_threads(ctx), quick ? "single run" : "fast path best of 3, all-pairs best of 2");
+    int rounds = quick ? 1 : 3;
+    printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, in "
+           "turns: best of %d round%s of 3 fast runs and one all-pairs run, allocator warm, after "
+           "one cold run each):\n",
+           sp_context_threads(ctx), rounds, rounds > 1 ? "s" : "");
     /* Freed output memory stays with the allocator between repetitions
-     * (time_occlusion), restored to glibc's defaults at the end. */
+     * (occlusion_run), restored to glibc's defaults at the end. */
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     int rc = 0;
@@ -342,7 +371,7 @@ int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
         /* the count is proportional to the density (even spacing) */
         double density = 10.0 * (quick ? rows[k].points / 10 : rows[k].points) / (double)n10;
         int stride = rows[k].points > 5e5 && !large ? SAMPLE_STRIDE : 1;
-        rc |= bench_dense_row(ctx, lay, density, stride, quick ? 1 : 3);
+        rc |= bench_dense_row(ctx, lay, density, stride, rounds);
         fflush(stdout);
     }
     mallopt(M_MMAP_THRESHOLD, 128 << 10);
