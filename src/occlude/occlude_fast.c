@@ -273,6 +273,15 @@ static int grow_ints(int **p, int *cap, int n)
 #define OCC_CLONES
 #endif
 
+/* The union's insertions are called from four places, a few times per
+ * point: inlined, their calls' register saves go (6 % of the instructions
+ * of a bunny frame). */
+#if defined(__GNUC__)
+#define OCC_HOT static inline __attribute__((always_inline))
+#else
+#define OCC_HOT static inline
+#endif
+
 /* pj[k] = occ_project(px, pz, vx[k], vz[k]) for k < n, by the same
  * operations in the same order. */
 OCC_CLONES static void project_all(double px, double pz, const double *restrict vx,
@@ -1131,7 +1140,7 @@ static sp_status merge_shadows(thread_ws *w, int n, double tol)
     return SP_OK;
 }
 
-static int push_shadow(thread_ws *w, int n, double s0, double s1)
+OCC_HOT int push_shadow(thread_ws *w, int n, double s0, double s1)
 {
     if (n == w->cap_sh) {
         int c = w->cap_sh ? 2 * w->cap_sh : 64;
@@ -1154,8 +1163,8 @@ typedef struct occ_union {
     int n, merged;
 } occ_union;
 
-static int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo, double hi,
-                     double tol)
+OCC_HOT int union_add(thread_ws *w, occ_union *u, double s0, double s1, double lo, double hi,
+                    double tol)
 {
     if (u->merged < u->n || u->merged >= COMP_MAX) {
         w->c.shadows++;
