@@ -111,8 +111,13 @@
 #include <omp.h>
 #endif
 
+/* Groups of at most GROUP_MAX points in a box of GROUP_SIZE_MM: with a
+ * group's slow masks classified in one grid and its fast pieces cut to
+ * their extreme vertices, both per group, larger groups pay: 128 points in
+ * 1.4 mm against 96 in 0.7 mm, 10 % faster on three bunnies, 2 % on one,
+ * alike at 10^6 points (24 Dec, second round). */
 #ifndef GROUP_MAX
-#define GROUP_MAX 96
+#define GROUP_MAX 128
 #endif
 #ifndef GROUP_POLYS
 #define GROUP_POLYS 16 /* own polygons of a group at most */
@@ -138,7 +143,7 @@
 #define COHERENT_POINTS 8 /* input order kept when its groups average this many */
 #endif
 #ifndef GROUP_SIZE_MM
-#define GROUP_SIZE_MM 0.7
+#define GROUP_SIZE_MM 1.4
 #endif
 
 /* A usable point of the line: its source, its visibility span, and the part
