@@ -196,7 +196,9 @@ typedef struct occ_run {
     int v0, nv; /* fast runs (prepare_runs): the nv vertices w->vx/vz[v0 ..
                    v0+nv-1] that can give the least or greatest projection
                    (extreme_vertices); v0 -1 for the others */
-    int sl;     /* the others ("slow"): their first row in the group's grid */
+    int sl, ev, tp; /* the others ("slow"): their first row in the group's
+                       grid, their first word of event bits, their index
+                       among the slow pieces (grid_stretches) */
 } occ_run;
 
 /* Per thread: reusable scratch. */
@@ -221,7 +223,13 @@ typedef struct thread_ws {
     double *gpx, *gpz, *gpa, *gpb;
     long long *gq0, *gq1, *gkind; /* 8 bytes like the doubles: one vector
                                       width for the whole loop (grid_row) */
-    int ns, gnp, cap_gp, cap_grid;
+    /* per slow piece and point (grid_stretches): bit k of word k / 64 set
+     * when its mask k ends a case-2 stretch or needs occ_shadow_len; the
+     * stretch still open at the piece's end; its own masks */
+    unsigned long long *gev;
+    double *gtl, *gth;
+    long long *gown;
+    int ns, nsw, nsp, gnp, cap_gp, cap_grid, cap_gev, cap_gtl;
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
@@ -785,7 +793,7 @@ static sp_status make_runs(const occ_tree *t, thread_ws *w)
         int k = i + 1;
         while (k < n && c[k] == c[k - 1] + 1 && t->link[c[k - 1]])
             k++;
-        w->run[w->nrun++] = (occ_run){c[i], k - i, -1, 0, 0};
+        w->run[w->nrun++] = (occ_run){c[i], k - i, -1, 0, 0, 0, 0};
         i = k;
     }
     return SP_OK;
@@ -813,7 +821,7 @@ static sp_status block_runs(const occ_tree *t, thread_ws *w, int nb)
             if (last && last->pos + last->cnt == p && t->link[p - 1])
                 last->cnt += stop - p;
             else
-                w->run[nr++] = (occ_run){p, stop - p, -1, 0, 0};
+                w->run[nr++] = (occ_run){p, stop - p, -1, 0, 0, 0, 0};
             p = stop;
         }
     }
@@ -958,7 +966,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
         !OCC_RESERVE(w->keep, w->cap_keep, longest + 1, 64))
         return SP_ERR_NOMEM;
     int n = 0;
-    w->nv = w->ns = 0;
+    w->nv = w->ns = w->nsw = w->nsp = 0;
     long long *f = w->flag;
     for (int q = 0; q < w->nrun; q++) {
         const occ_run *r = &w->run[q];
@@ -971,7 +979,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
             int k = i + 1;
             while (k < r->cnt && f[k] == f[i])
                 k++;
-            occ_run piece = {r->pos + i, k - i, -1, 0, w->ns};
+            occ_run piece = {r->pos + i, k - i, -1, 0, w->ns, w->nsw, w->nsp};
             if (f[i] == 2) { /* behind every point: no shadow (a gap in the run) */
                 i = k;
                 continue;
@@ -985,7 +993,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
                                              w->keep);
                 w->nv += piece.nv;
             } else {
-                w->ns += piece.cnt;
+                w->ns += piece.cnt, w->nsw += (piece.cnt + 63) / 64, w->nsp++;
             }
             w->run2[n++] = piece;
             i = k;
@@ -1254,9 +1262,11 @@ OCC_CLONES static void grid_row(const double *restrict px, const double *restric
     }
 }
 
-/* Room for np points and ns masks in the grid. */
-static sp_status grid_reserve(thread_ws *w, int np, int ns)
+/* Room for np points and the slow pieces (w->ns masks, w->nsw words of
+ * event bits, w->nsp pieces) in the grid. */
+static sp_status grid_reserve(thread_ws *w, int np)
 {
+    int ns = w->ns;
     if (np > w->cap_gp) {
         int c = occ_capacity(w->cap_gp, 64, np);
         if (!(OCC_GROW(w->gpx, c) && OCC_GROW(w->gpz, c) && OCC_GROW(w->gq0, c) &&
@@ -1272,6 +1282,17 @@ static sp_status grid_reserve(thread_ws *w, int np, int ns)
             return SP_ERR_NOMEM;
         w->cap_grid = c;
     }
+    if ((long)w->nsw * np > w->cap_gev) { /* no more words or pieces than masks */
+        if (!OCC_GROW(w->gev, w->cap_grid))
+            return SP_ERR_NOMEM;
+        w->cap_gev = w->cap_grid;
+    }
+    if ((long)w->nsp * np > w->cap_gtl) {
+        if (!(OCC_GROW(w->gtl, w->cap_grid) && OCC_GROW(w->gth, w->cap_grid) &&
+              OCC_GROW(w->gown, w->cap_grid)))
+            return SP_ERR_NOMEM;
+        w->cap_gtl = w->cap_grid;
+    }
     return SP_OK;
 }
 
@@ -1280,6 +1301,41 @@ static void grid_point(const line_ws *L, const sp_line *pts, int i, thread_ws *w
 {
     w->gpx[k] = L->pt[i].px, w->gpz[k] = L->pt[i].pz;
     w->gq0[k] = pts->pts[i].polygon[0], w->gq1[k] = pts->pts[i].polygon[1];
+}
+
+/* The case-2 stretches of one slow piece (cnt rows of the grid, np points),
+ * for all its points at once: the per-point loop of piece_shadows' rules
+ * with the points as vector lanes.  Row k's projections are replaced by
+ * the stretch that its mask ends (empty, +inf -inf, when none), so that a
+ * point then visits only its events: ev bit k (word k / 64) is set when
+ * mask k ends a stretch or is of any other case (occ_shadow_len decides);
+ * tlo/thi: the stretch still open after the last mask; own: the point's
+ * own masks among them.  The stretches are the min and max of the very
+ * projections, taken in the same order. */
+OCC_CLONES static void grid_stretches(int np, int cnt, const long long *restrict kind,
+                                      double *restrict pa, double *restrict pb,
+                                      unsigned long long *restrict ev, double *restrict tlo,
+                                      double *restrict thi, long long *restrict own)
+{
+    for (int i = 0; i < np; i++)
+        tlo[i] = HUGE_VAL, thi[i] = -HUGE_VAL, own[i] = 0;
+    for (int k = 0; k < cnt; k += 64)
+        memset(ev + (size_t)(k / 64) * np, 0, (size_t)np * sizeof *ev);
+    for (int k = 0; k < cnt; k++) {
+        const long long *f = kind + (size_t)k * np;
+        double *a = pa + (size_t)k * np, *b = pb + (size_t)k * np;
+        unsigned long long *e = ev + (size_t)(k / 64) * np, bit = 1ULL << (k % 64);
+        for (int i = 0; i < np; i++) {
+            double lo = tlo[i], hi = thi[i], x = a[i], y = b[i];
+            long long c2 = f[i] == SK_CASE2, ends = !c2 & (lo <= hi);
+            a[i] = ends ? lo : HUGE_VAL;
+            b[i] = ends ? hi : -HUGE_VAL;
+            tlo[i] = c2 ? dmin(lo, dmin(x, y)) : HUGE_VAL;
+            thi[i] = c2 ? dmax(hi, dmax(x, y)) : -HUGE_VAL;
+            e[i] |= ends | (f[i] == 0) ? bit : 0;
+            own[i] += f[i] & SK_OWN;
+        }
+    }
 }
 
 /* The grid of the np points in w->gpx.. (its columns): the slow masks (the
@@ -1297,6 +1353,9 @@ static void slow_grid(const occ_tree *t, double eps, int np, thread_ws *w)
             grid_row(w->gpx, w->gpz, w->gq0, w->gq1, np, &t->mask[r->pos + k],
                      t->len[r->pos + k], eps, w->gkind + at, w->gpa + at, w->gpb + at);
         }
+        size_t at = (size_t)r->sl * np, tp = (size_t)r->tp * np;
+        grid_stretches(np, r->cnt, w->gkind + at, w->gpa + at, w->gpb + at,
+                       w->gev + (size_t)r->ev * np, w->gtl + tp, w->gth + tp, w->gown + tp);
     }
 }
 
@@ -1313,28 +1372,35 @@ static int grid_shadows(const occ_tree *t, const occ_pt *p, const occ_run *r, in
                         double h0, double h1, double eps, double tol, thread_ws *w,
                         occ_union *u, int *own)
 {
-    double lo = HUGE_VAL, hi = -HUGE_VAL, s0, s1;
+    double s0, s1;
     int hidden = 0, np = w->gnp;
-    size_t at = (size_t)r->sl * np + col;
-    for (int k = 0; k <= r->cnt && !hidden; k++, at += np) {
-        int f = k < r->cnt ? w->gkind[at] : SK_NONE; /* past the end: closes the stretch */
-        if (f == SK_CASE2) { /* not own, case 2 */
-            double pa = w->gpa[at], pb = w->gpb[at];
-            lo = dmin(lo, dmin(pa, pb));
-            hi = dmax(hi, dmax(pa, pb));
-            continue; /* the case-2 stretch goes on */
+    size_t tp = (size_t)r->tp * np + col;
+    *own += (int)w->gown[tp];
+    for (int wd = 0; wd * 64 < r->cnt; wd++) {
+        unsigned long long m = w->gev[(size_t)(r->ev + wd) * np + col];
+        while (m) { /* the masks of its events, in order */
+            int k = wd * 64 + __builtin_ctzll(m);
+            size_t at = (size_t)(r->sl + k) * np + col;
+            m &= m - 1;
+            double lo = w->gpa[at], hi = w->gpb[at];
+            if (lo <= hi) { /* a case-2 stretch ends at mask k */
+                s0 = lo < h0 ? h0 : lo;
+                s1 = hi > h1 ? h1 : hi;
+                if (s1 > s0 && (hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol)))
+                    return hidden;
+            }
+            if (w->gkind[at] == 0 && /* any other case */
+                occ_shadow_len(p->px, p->pz, &t->mask[r->pos + k], t->len[r->pos + k], h0, h1,
+                               eps, &s0, &s1) &&
+                (hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol)))
+                return hidden;
         }
-        if (lo <= hi) { /* the case-2 stretch ends here */
-            s0 = lo < h0 ? h0 : lo;
-            s1 = hi > h1 ? h1 : hi;
-            lo = HUGE_VAL, hi = -HUGE_VAL;
-            if (s1 > s0 && (hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol)))
-                break;
-        }
-        *own += f & SK_OWN;
-        if (!(f & (SK_OWN | SK_NONE)) &&
-            occ_shadow_len(p->px, p->pz, &t->mask[r->pos + k], t->len[r->pos + k], h0, h1, eps,
-                           &s0, &s1))
+    }
+    double lo = w->gtl[tp], hi = w->gth[tp];
+    if (lo <= hi) { /* the stretch open at the end */
+        s0 = lo < h0 ? h0 : lo;
+        s1 = hi > h1 ? h1 : hi;
+        if (s1 > s0)
             hidden = union_add(w, u, s0, s1, p->lo, p->hi, tol);
     }
     return hidden;
@@ -1463,8 +1529,9 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
         return SP_ERR_NOMEM;
     w->nv = w->ns = 0; /* no run is fast: no group */
     for (int q = 0; q < w->nrun; q++)
-        w->run[q].sl = w->ns, w->ns += w->run[q].cnt;
-    if (grid_reserve(w, 1, w->ns))
+        w->run[q].sl = w->ns, w->run[q].ev = w->nsw, w->run[q].tp = w->nsp,
+        w->ns += w->run[q].cnt, w->nsw += (w->run[q].cnt + 63) / 64, w->nsp++;
+    if (grid_reserve(w, 1))
         return SP_ERR_NOMEM;
     w->gpx[0] = p->px, w->gpz[0] = p->pz, w->gq0[0] = e->polygon[0], w->gq1[0] = e->polygon[1];
     slow_grid(t, o->geom_eps_mm, 1, w);
@@ -1488,7 +1555,7 @@ static sp_status process_groups(const sp_display *d, const sp_line *pts,
         int turn = w->ns == 0 ? g->count : w->ns < GRID_MAX ? GRID_MAX / w->ns : 1;
         turn = turn < g->count ? turn : g->count;
         if (!st)
-            st = grid_reserve(w, turn, w->ns);
+            st = grid_reserve(w, turn);
         w->c.groups++;
         for (int k0 = 0; k0 < g->count && !st; k0 += turn) {
             int k1 = k0 + turn < g->count ? k0 + turn : g->count;
@@ -1620,6 +1687,10 @@ static void thread_ws_free(thread_ws *w)
     free(w->gq0);
     free(w->gq1);
     free(w->gkind);
+    free(w->gev);
+    free(w->gtl);
+    free(w->gth);
+    free(w->gown);
     free(w->rb);
     sp_extents_free(&w->ug);
     sp_extents_free(&w->occ);
@@ -1637,6 +1708,8 @@ static size_t thread_ws_bytes(const thread_ws *w)
                3 * (size_t)w->cap_v * sizeof(double) + (size_t)(w->cap_flag + w->cap_keep) * sizeof(long long) +
                (size_t)w->cap_gp * (2 * sizeof(double) + 2 * sizeof(long long)) +
                (size_t)w->cap_grid * (2 * sizeof(double) + sizeof(long long)) +
+               (size_t)w->cap_gev * sizeof(unsigned long long) +
+               (size_t)w->cap_gtl * (2 * sizeof(double) + sizeof(long long)) +
                w->rcap * sizeof(sp_extent);
     const sp_extent_list *l[6] = {&w->ug, &w->occ, &w->vis, &w->tmp, &w->gaps, &w->common};
     for (int k = 0; k < 6; k++)
