@@ -125,12 +125,13 @@
 /* A node of at most EMIT_K masks that the walk cannot skip hands all its
  * masks to the points as candidates instead of being walked further: near
  * the leaves a node costs the walk more than a few more candidate masks
- * cost the points (per point a case-2 mask is one projection).  8: with
- * the group-wide case-2 test vectorised, 12 or 16 time alike on one bunny
- * (10^5 points) and a few per cent faster on three bunnies, but 10 % slower
- * at 10^6 points, where groups are full and candidates cost more (24 Dec). */
+ * cost the points (per point a case-2 mask is one projection, and fewer
+ * still once a fast piece is cut to its extreme vertices).  12: with the
+ * grid and the extreme vertices, 2-4 % faster than 8 on one and three
+ * bunnies, alike at 10^6 points (before them, 8 was best: 12 and 16 were
+ * 10 % slower at 10^6 points; 24 Dec). */
 #ifndef EMIT_K
-#define EMIT_K 8
+#define EMIT_K 12
 #endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
 /* The grid of a group's slow masks against its points (slow_grid) holds
