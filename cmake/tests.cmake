@@ -41,3 +41,20 @@ if(SP_PYTHON3 AND NOT SP_SANITIZE)
                    "(scripts/install-deps.sh installs them)")
   endif()
 endif()
+
+# occlude/test_occlude_fast_turns: the fast occlusion tests against a build
+# of occlude_fast.c whose grid of slow masks holds only 16 cells, so that a
+# group's points are taken in turns of one or two (the path that large
+# groups with many slow masks take; GRID_MAX in occlude_fast.c), with 3
+# event bits per word, so that slow pieces of more than 3 masks take several
+# words (EV_BITS; 64 in the library: the path of pieces of > 64 masks).  The
+# program's own occlude_fast.o replaces the library's: that file defines
+# nothing else outside itself.
+add_executable(test_occlude_fast_turns ${CMAKE_SOURCE_DIR}/tests/occlude/test_occlude_fast.c
+               ${CMAKE_SOURCE_DIR}/src/occlude/occlude_fast.c)
+target_compile_definitions(test_occlude_fast_turns PRIVATE GRID_MAX=16 EV_BITS=3)
+target_link_libraries(test_occlude_fast_turns PRIVATE scanplane_static OpenMP::OpenMP_C)
+add_test(NAME occlude/test_occlude_fast_turns COMMAND test_occlude_fast_turns
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(occlude/test_occlude_fast_turns PROPERTIES LABELS quick
+                     ENVIRONMENT "${SP_TEST_ENV}")

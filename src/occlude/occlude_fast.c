@@ -140,6 +140,12 @@
 #ifndef GRID_MAX
 #define GRID_MAX 8192
 #endif
+/* Event bits per word of the grid (grid_stretches; fewer only in a test
+ * build, so that pieces of a few masks take several words). */
+#ifndef EV_BITS
+#define EV_BITS 64
+#endif
+#define EV_WORDS(n) (((n) + EV_BITS - 1) / EV_BITS)
 #ifndef COHERENT_POINTS
 #define COHERENT_POINTS 8 /* input order kept when its groups average this many */
 #endif
@@ -224,7 +230,7 @@ typedef struct thread_ws {
     double *gpx, *gpz, *gpa, *gpb;
     long long *gq0, *gq1, *gkind; /* 8 bytes like the doubles: one vector
                                       width for the whole loop (grid_row) */
-    /* per slow piece and point (grid_stretches): bit k of word k / 64 set
+    /* per slow piece and point (grid_stretches): bit k of word k / EV_BITS set
      * when its mask k ends a case-2 stretch or needs occ_shadow_len; the
      * stretch still open at the piece's end; its own masks */
     unsigned long long *gev;
@@ -994,7 +1000,7 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
                                              w->keep);
                 w->nv += piece.nv;
             } else {
-                w->ns += piece.cnt, w->nsw += (piece.cnt + 63) / 64, w->nsp++;
+                w->ns += piece.cnt, w->nsw += EV_WORDS(piece.cnt), w->nsp++;
             }
             w->run2[n++] = piece;
             i = k;
@@ -1308,7 +1314,7 @@ static void grid_point(const line_ws *L, const sp_line *pts, int i, thread_ws *w
  * for all its points at once: the per-point loop of piece_shadows' rules
  * with the points as vector lanes.  Row k's projections are replaced by
  * the stretch that its mask ends (empty, +inf -inf, when none), so that a
- * point then visits only its events: ev bit k (word k / 64) is set when
+ * point then visits only its events: ev bit k (word k / EV_BITS) is set when
  * mask k ends a stretch or is of any other case (occ_shadow_len decides);
  * tlo/thi: the stretch still open after the last mask; own: the point's
  * own masks among them.  The stretches are the min and max of the very
@@ -1320,12 +1326,11 @@ OCC_CLONES static void grid_stretches(int np, int cnt, const long long *restrict
 {
     for (int i = 0; i < np; i++)
         tlo[i] = HUGE_VAL, thi[i] = -HUGE_VAL, own[i] = 0;
-    for (int k = 0; k < cnt; k += 64)
-        memset(ev + (size_t)(k / 64) * np, 0, (size_t)np * sizeof *ev);
+    memset(ev, 0, (size_t)EV_WORDS(cnt) * np * sizeof *ev);
     for (int k = 0; k < cnt; k++) {
         const long long *f = kind + (size_t)k * np;
         double *a = pa + (size_t)k * np, *b = pb + (size_t)k * np;
-        unsigned long long *e = ev + (size_t)(k / 64) * np, bit = 1ULL << (k % 64);
+        unsigned long long *e = ev + (size_t)(k / EV_BITS) * np, bit = 1ULL << (k % EV_BITS);
         for (int i = 0; i < np; i++) {
             double lo = tlo[i], hi = thi[i], x = a[i], y = b[i];
             long long c2 = f[i] == SK_CASE2, ends = !c2 & (lo <= hi);
@@ -1377,10 +1382,10 @@ static int grid_shadows(const occ_tree *t, const occ_pt *p, const occ_run *r, in
     int hidden = 0, np = w->gnp;
     size_t tp = (size_t)r->tp * np + col;
     *own += (int)w->gown[tp];
-    for (int wd = 0; wd * 64 < r->cnt; wd++) {
+    for (int wd = 0; wd * EV_BITS < r->cnt; wd++) {
         unsigned long long m = w->gev[(size_t)(r->ev + wd) * np + col];
         while (m) { /* the masks of its events, in order */
-            int k = wd * 64 + __builtin_ctzll(m);
+            int k = wd * EV_BITS + __builtin_ctzll(m);
             size_t at = (size_t)(r->sl + k) * np + col;
             m &= m - 1;
             double lo = w->gpa[at], hi = w->gpb[at];
@@ -1531,7 +1536,7 @@ static sp_status eval_alone(const occ_tree *t, const sp_emitter *e, const occ_pt
     w->nv = w->ns = 0; /* no run is fast: no group */
     for (int q = 0; q < w->nrun; q++)
         w->run[q].sl = w->ns, w->run[q].ev = w->nsw, w->run[q].tp = w->nsp,
-        w->ns += w->run[q].cnt, w->nsw += (w->run[q].cnt + 63) / 64, w->nsp++;
+        w->ns += w->run[q].cnt, w->nsw += EV_WORDS(w->run[q].cnt), w->nsp++;
     if (grid_reserve(w, 1))
         return SP_ERR_NOMEM;
     w->gpx[0] = p->px, w->gpz[0] = p->pz, w->gq0[0] = e->polygon[0], w->gq1[0] = e->polygon[1];

@@ -10,7 +10,11 @@
  *     1 and 2 threads, and a two-scanplane display (parallel within a line);
  *   - the "occlusion input regions" contract (nregions >= 0: visibility
  *     before occlusion), unsorted and empty inputs included;
- *   - facets are projected from their centre.
+ *   - facets are projected from their centre;
+ *   - points that are never grouped (a huge depth) among grouped ones.
+ * CMake also builds these tests against occlude_fast.c with a grid of 16
+ * cells and 3 event bits per word (occlude/test_occlude_fast_turns), so
+ * that points are taken in turns and slow pieces span several words.
  */
 #include "harness.h"
 #include "occ_scenes.h"
@@ -226,6 +230,47 @@ TEST(sphere_before_plate)
     xform(&m[0], 0.2, 0.4, (sp_vec3){-1.5, 1, -32});
     xform(&m[1], 0, 0.35, (sp_vec3){1, 0, -52});
     check_dense_scene(m, 2, 8, "sphere before plate", 32);
+    sp_mesh_free(&m[0]);
+    sp_mesh_free(&m[1]);
+}
+
+/* Points so far behind the hologram (z = -2e12 mm) that they are never
+ * grouped: each is tested against every mask of its line, the chains of a
+ * fine sphere as runs of more than 64 masks, with itself as the grid's only
+ * column, next to the grouped dense points of the same lines. */
+TEST(far_points_and_long_chains)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    sp_mesh m[2];
+    CHECK(sp_mesh_sphere(&ctx, 6, 160, 16, &m[0]) == SP_OK);
+    CHECK(sp_mesh_plate(&ctx, 26, 20, &m[1]) == SP_OK);
+    xform(&m[0], 0.1, 0.3, (sp_vec3){0.5, 0.5, -30});
+    xform(&m[1], 0, 0.2, (sp_vec3){0, 0, -48});
+    sp_display d;
+    occ_display(&d, 8, 1.0);
+    sp_occlude_opts o;
+    sp_occlude_opts_default(&o);
+    sp_maskset ms;
+    sp_pointset pts, out;
+    unsigned long long seed = 77;
+    CHECK(sp_slice_masks(&ctx, &d, m, 2, &o, &ms) == SP_OK);
+    int longest = 0;
+    for (int j = 0; j < ms.nlines; j++)
+        longest = ms.lines[j].count > longest ? ms.lines[j].count : longest;
+    CHECK(longest > 2 * 64); /* the sphere's cross-sections: chains of > 64 masks */
+    dense_points(&ctx, &d, m, 2, &ms, 4, 4, &seed, &pts);
+    for (int j = 0; j < d.scanplanes; j++)
+        for (int k = 0; k < 3; k++) {
+            sp_emitter e = sp_emitter_make(-1 + k, -2e12, 1, 0);
+            CHECK(sp_pointset_add(&pts, j, &e) == SP_OK);
+        }
+    fast_equals_all_pairs(&d, &pts, &ms, 0, "far points", &out);
+    sp_pointset_free(&out);
+    fast_equals_all_pairs(&d, &pts, &ms, 1, "far points", &out);
+    sp_pointset_free(&out);
+    sp_pointset_free(&pts);
+    sp_maskset_free(&ms);
     sp_mesh_free(&m[0]);
     sp_mesh_free(&m[1]);
 }
@@ -697,6 +742,7 @@ int main(void)
     RUN(input_regions);
     RUN(interlocking_tori);
     RUN(sphere_before_plate);
+    RUN(far_points_and_long_chains);
     RUN(random_scenes_fast_equals_all_pairs);
     RUN(unusual_tolerances);
     RUN(few_lines_parallel_within_line);
