@@ -61,18 +61,24 @@
  * is a candidate block: all its masks go to the points, unwalked.  The
  * candidates, sorted by position, form runs of consecutive chain masks
  * (block_runs), cut into pieces that are case 2 of sp_mask_shadow for every
- * point of the group and the rest (prepare_runs: one vectorised test over
- * the tree's arrays of mask ends; a fast piece's vertices are a slice of
- * the tree's chain vertices).  A group with no candidate, no certain
- * interval and no wild mask shadows none of its points: each gets its
- * input regions within its span straight away.  Then each point starts
+ * point of the group ("fast"), masks behind every point (dropped) and the
+ * rest ("slow"; prepare_runs: one vectorised test over the tree's arrays of
+ * mask ends).  A fast piece's vertices are a slice of the tree's chain
+ * vertices, cut per group to those that can give the least or greatest
+ * projection from some point of it (extreme_vertices).  The slow masks are
+ * classified for all the group's points at once, in a grid of masks x
+ * points (slow_grid: per cell the tests and projections of
+ * occ_shadow_len, vectorised across the points), and their case-2 stretches
+ * are formed there too (grid_stretches), leaving each point a bit mask of
+ * the few masks where something happens.  A group with no candidate, no
+ * certain interval and no wild mask shadows none of its points: each gets
+ * its input regions within its span straight away.  Then each point starts
  * from C plus its own input gaps and adds, per fast piece, [min, max] of
- * the projections of its vertices (the union of its masks' shadows, which
- * abut at the shared ends, with the very values sp_mask_shadow computes),
- * and, per other piece, the exact shadows of its masks that are not its
- * own, a stretch of them that is case 2 for this point as one interval
- * (piece_shadows): the all-pairs loop restricted to the masks that can
- * change the answer.
+ * the projections of its kept vertices (the union of its masks' shadows,
+ * which abut at the shared ends, with the very values sp_mask_shadow
+ * computes), and, per slow piece, its stretches and the exact shadows of
+ * its masks of any other case (grid_shadows): the all-pairs loop
+ * restricted to the masks that can change the answer.
  * The window of a point is the hull of its input regions within its span
  * (the span when it has none), widened by 2 merge_tol: outside the hull the
  * hologram is occluded for it already (its input gaps), beyond the span it
@@ -82,13 +88,15 @@
  * Cost per scanplane: O(M log M) to build; per group O(k log(M/EMIT_K))
  * nodes where k is the number of places where the occluders' union has an
  * edge (silhouettes, the group's own neighbourhood); per point O(c)
- * projections, c the group's candidate masks (about 50 on the benchmark's
+ * projections, c the group's candidate masks (about 70 on the benchmark's
  * bunny, against the M masks of the all-pairs loop), vectorised for the
- * fast pieces, but one merge per run or stretch.  Fully hidden groups stop
+ * fast pieces and the grid, but one merge per run or stretch.  Fully
+ * hidden groups stop
  * as soon as C covers their spans, so the back halves of closed objects
  * cost O(log M) per group.  The worst case (every point behind a comb of M
  * gaps) is the output size, O(N M).  Memory: the tree (about 170 bytes per
- * mask), about 120 bytes per point of the line, and per thread the regions
+ * mask), about 120 bytes per point of the line, per thread the grid (at
+ * most GRID_MAX cells of 56 bytes, or one point's column) and the regions
  * of its points before they are copied into the output's per-line arena;
  * nothing is allocated per point.
  *
@@ -135,8 +143,9 @@
 #endif
 #define COMP_MAX 32 /* components of a point's union kept unsorted */
 /* The grid of a group's slow masks against its points (slow_grid) holds
- * at most this many cells (192 KB), more points than that allows being
- * taken in turns; but always one point's column. */
+ * at most this many cells (56 bytes each with the per-piece arrays: 460
+ * KB), more points than that allows being taken in turns; but always one
+ * point's column. */
 #ifndef GRID_MAX
 #define GRID_MAX 8192
 #endif
@@ -1236,8 +1245,8 @@ static int input_gaps_one(const sp_emitter *e, double h0, double h1, sp_extent g
 
 static sp_status finish_point(thread_ws *w, const occ_pt *p, double tol, occ_res *r, int buf);
 
-/* Bits of a mask's class for one point, by the tests of piece_shadows in
- * their order: one of the point's own polygons (skipped); case 2 of
+/* Bits of a mask's class for one point, by the tests of the all-pairs loop
+ * in their order: one of the point's own polygons (skipped); case 2 of
  * occ_shadow_len (its shadow is the interval between its projected ends);
  * case 1, both ends at or behind the point (no shadow); none set: any
  * other case (occ_shadow_len decides). */
@@ -1246,7 +1255,7 @@ enum { SK_OWN = 1, SK_CASE2 = 2, SK_NONE = 4 };
 /* One row of the grid: the class bits of mask (ax, az)-(bx, bz) (length
  * len, polygon poly) for each of the group's np points (px, pz, polygons
  * q0, q1), and the projections of its ends, by the very operations of
- * piece_shadows and occ_project (lanes that are not case 2 never read
+ * occ_shadow_len and occ_project (lanes that are not case 2 never read
  * theirs: a division by zero there is harmless).  Branch-free across the
  * points, so that it vectorises. */
 OCC_CLONES static void grid_row(const double *restrict px, const double *restrict pz,
@@ -1311,8 +1320,11 @@ static void grid_point(const line_ws *L, const sp_line *pts, int i, thread_ws *w
 }
 
 /* The case-2 stretches of one slow piece (cnt rows of the grid, np points),
- * for all its points at once: the per-point loop of piece_shadows' rules
- * with the points as vector lanes.  Row k's projections are replaced by
+ * for all its points at once, the points as vector lanes: a stretch of
+ * consecutive case-2 masks goes on through case-2 masks and ends at any
+ * other (own, behind, any other case) and at the piece's end (the rules of
+ * grid_shadows, which takes them from here).  Row k's projections are
+ * replaced by
  * the stretch that its mask ends (empty, +inf -inf, when none), so that a
  * point then visits only its events: ev bit k (word k / EV_BITS) is set when
  * mask k ends a stretch or is of any other case (occ_shadow_len decides);
