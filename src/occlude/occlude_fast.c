@@ -246,6 +246,7 @@ typedef struct thread_ws {
     double *gtl, *gth;
     long long *gown;
     int ns, nsw, nsp, gnp, cap_gp, cap_grid, cap_gev, cap_gtl;
+    double apx[GROUP_MAX], apz[GROUP_MAX]; /* the group's sources (group_setup) */
     occ_cand *cb; /* candidates with their bounds, during the walk */
     sp_extent *sh; /* a point's shadows before they are merged */
     int cap_stack, cap_cand, cap_own, cap_cb, cap_sh, ncand, nown;
@@ -267,6 +268,8 @@ typedef struct grp_ctx {
     double w0, w1;             /* window on the hologram line         */
     const int *own;            /* sorted positions of own masks        */
     int nown;
+    const double *px, *pz;     /* the points' sources, np of them      */
+    int np;
     double tol, eps;
 } grp_ctx;
 
@@ -607,12 +610,14 @@ static sp_status group_setup(const line_ws *L, const sp_line *pts, const occ_grp
         ext[2] = p->pz < gc->gz0 ? k : ext[2], ext[3] = p->pz > gc->gz1 ? k : ext[3];
         gc->gx0 = dmin(gc->gx0, p->px), gc->gx1 = dmax(gc->gx1, p->px);
         gc->gz0 = dmin(gc->gz0, p->pz), gc->gz1 = dmax(gc->gz1, p->pz);
+        w->apx[k] = p->px, w->apz[k] = p->pz;
         lo = dmin(lo, p->a), hi = dmax(hi, p->b);
         all_regions &= e->nregions >= 0;
         several |= e->nregions > 1;
         for (int s = 0; s < 2; s++) /* distinct: at most GROUP_POLYS */
             add_poly(polys, &np, e->polygon[s]);
     }
+    gc->px = w->apx, gc->pz = w->apz, gc->np = g->count;
     gc->w0 = dmax(lo - 2 * tol, h0);
     gc->w1 = dmin(hi + 2 * tol, h1);
     group_rectangle(L, g, ext, gc);
@@ -962,6 +967,34 @@ static int extreme_vertices(const grp_ctx *g, double *restrict vx, double *restr
     return m;
 }
 
+/* 1 when some point of the group lies on the line of mask (ax, az)-(bx,
+ * bz) by the collinear test of occ_shadow_len (the very expression). */
+OCC_CLONES static long long lined_any(const double *restrict px, const double *restrict pz,
+                                      int n, double ax, double az, double bx, double bz,
+                                      double elen)
+{
+    long long any = 0;
+    for (int i = 0; i < n; i++)
+        any |= fabs((bx - ax) * (pz[i] - az) - (bz - az) * (px[i] - ax)) <= elen;
+    return any;
+}
+
+/* A second chance for a mask that case2_flags could not show to be case 2
+ * for the whole group's rectangle: most are the continuations of the
+ * group's own contour, in front of it but in line with it, whose line
+ * crosses the rectangle.  Tested against the points themselves, by the
+ * tests of occ_shadow_len (wholly in front of the nearest point, at z <= 0,
+ * long enough, collinear with none): 1 when it is case 2 for every point
+ * (so fast: the decision is exact, not a bound), else 0.  The mask is no
+ * point's own (the caller checks). */
+static long long case2_points(const occ_tree *t, const grp_ctx *g, int pos)
+{
+    double ax = t->ax[pos], az = t->az[pos], bx = t->bx[pos], bz = t->bz[pos], len = t->len[pos];
+    if (!(az > g->gz1 && bz > g->gz1 && az <= 0 && bz <= 0 && len > g->eps))
+        return 0;
+    return !lined_any(g->px, g->pz, g->np, ax, az, bx, bz, g->eps * len);
+}
+
 /* Cuts the runs into "fast" pieces, whose every mask is case 2 for every
  * point of the group and none of its own (per point: only the projections
  * of their vertices, copied in chain order from the tree's chain vertices
@@ -987,10 +1020,14 @@ static sp_status prepare_runs(const occ_tree *t, const grp_ctx *g, thread_ws *w)
     for (int q = 0; q < w->nrun; q++) {
         const occ_run *r = &w->run[q];
         case2_flags(t, g, r->pos, r->cnt, f);
-        if (holds_own_range(g, r->pos, r->pos + r->cnt))
-            for (int k = 0; k < r->cnt; k++)
-                if (f[k] == 1 && holds_own_range(g, r->pos + k, r->pos + k + 1))
-                    f[k] = 0;
+        int owns = holds_own_range(g, r->pos, r->pos + r->cnt);
+        for (int k = 0; k < r->cnt; k++) {
+            int pos = r->pos + k;
+            if (f[k] == 1 && owns && holds_own_range(g, pos, pos + 1))
+                f[k] = 0;
+            else if (f[k] == 0 && !(owns && holds_own_range(g, pos, pos + 1)))
+                f[k] = case2_points(t, g, pos);
+        }
         for (int i = 0; i < r->cnt;) {
             int k = i + 1;
             while (k < r->cnt && f[k] == f[i])
