@@ -346,7 +346,7 @@ int sp_bench_occlusion_dense(sp_context *ctx, int quick, int large)
 {
     /* (layout, points entering occlusion); quick: a tenth of the points */
     static const struct { int layout; double points; } rows[3] = {{0, 1e5}, {1, 1e5}, {0, 1e6}};
-    int rounds = quick ? 1 : 3;
+    int rounds = quick ? 1 : 5;
     printf("\ndense occlusion (stages 5-7 of one Mark I frame, fast vs all-pairs, %d threads, in "
            "turns: best of %d round%s of 3 fast runs and one all-pairs run, allocator warm, after "
            "one cold run each):\n",
