@@ -1387,7 +1387,7 @@ OCC_CLONES static void grid_stretches(int np, int cnt, const long long *restrict
             b[i] = ends ? hi : -HUGE_VAL;
             tlo[i] = c2 ? dmin(lo, dmin(x, y)) : HUGE_VAL;
             thi[i] = c2 ? dmax(hi, dmax(x, y)) : -HUGE_VAL;
-            e[i] |= ends | (f[i] == 0) ? bit : 0;
+            e[i] |= (ends | (f[i] == 0)) ? bit : 0;
             own[i] += f[i] & SK_OWN;
         }
     }
