@@ -896,19 +896,21 @@ OCC_CLONES static void case2_flags(const occ_tree *t, const grp_ctx *g, int pos,
 }
 
 /* keep[k] = 0 when vertex k of a fast piece can give neither the least nor
- * the greatest projection from any point of the group's rectangle: when
- * for every point P of it the projection of vertex k exceeds that of vertex
- * (ax, az) and falls short of that of (bx, bz), each by more than the
- * rounding of both.  For V, W strictly in front of P,
+ * the greatest projection from any point of the group: when for every
+ * point P of it the projection of vertex k exceeds that of vertex (ax, az)
+ * and falls short of that of (bx, bz), each by more than the rounding of
+ * both.  For V, W strictly in front of P (every vertex of a fast piece is
+ * in front of every point of the group),
  *     proj(V) - proj(W) = -pz c(P) / ((vz - pz)(wz - pz)),
  *     c(P) = (vx - px)(wz - pz) - (wx - px)(vz - pz),
- * and c is affine in P: over the rectangle it lies within its value at the
- * centre plus or minus its gradient's components along the axes times the
- * half-extents (as in case2_flags, with a margin for the rounding of these
- * evaluations).  c >= need makes the difference exceed 2e-12 s, a thousand
- * times the rounding of two evaluations of occ_project (each within
- * 1e-15 s, s bounding |px| and |proj|), since -pz >= -rz1 and vz - pz,
- * wz - pz <= -rz0 over the rectangle.  Branch-free, so that it vectorises. */
+ * and c is affine in P: over the group's rectangle (which holds its
+ * points) it lies within its value at the centre plus or minus its
+ * gradient's components along the axes times the half-extents (as in
+ * case2_flags, with a margin for the rounding of these evaluations).
+ * c >= need makes the difference exceed 2e-12 s, a thousand times the
+ * rounding of two evaluations of occ_project (each within 1e-15 s, s
+ * bounding |px| and |proj|), since -pz >= -gz1 and vz - pz, wz - pz <= -gz0
+ * for the points (extreme_vertices).  Branch-free, so that it vectorises. */
 OCC_CLONES static void extreme_flags(const grp_ctx *g, const double *restrict vx,
                                      const double *restrict vz, int n, double ax, double az,
                                      double bx, double bz, double need,
@@ -941,7 +943,7 @@ OCC_CLONES static void extreme_flags(const grp_ctx *g, const double *restrict vx
 static int extreme_vertices(const grp_ctx *g, double *restrict vx, double *restrict vz, int n,
                             double *restrict pj, long long *restrict keep)
 {
-    if (n <= 4 || !(g->rz1 < 0))
+    if (n <= 4 || !(g->gz1 < 0))
         return n;
     project_all(g->rcx, g->rcz, vx, vz, pj, n);
     int imin = 0, imax = 0;
@@ -950,11 +952,15 @@ static int extreme_vertices(const grp_ctx *g, double *restrict vx, double *restr
         imin = pj[k] < pj[imin] ? k : imin, imax = pj[k] > pj[imax] ? k : imax;
         xv = dmax(xv, fabs(vx[k])), zmin = dmin(zmin, vz[k]);
     }
-    double rz0 = dmin(dmin(g->rz[0], g->rz[1]), dmin(g->rz[2], g->rz[3]));
-    double xr = dmax(dmax(fabs(g->rx[0]), fabs(g->rx[1])), dmax(fabs(g->rx[2]), fabs(g->rx[3])));
-    /* |proj| <= |px| + |vx - px| (-pz) / (vz - pz), and vz - pz >= min vz - rz1 */
-    double s = xr + (xv + xr) * -rz0 / (zmin - g->rz1);
-    double need = 2e-12 * s * rz0 * rz0 / -g->rz1;
+    /* Over the group's points (not its rectangle: a fast mask is in front
+     * of every point, not always of the whole rectangle, case2_points):
+     * |proj| <= |px| + |vx - px| (-pz) / (vz - pz), with |px| <= xr,
+     * -pz <= -gz0 and vz - pz >= min vz - gz1 > 0. */
+    if (!(zmin > g->gz1))
+        return n;
+    double xr = dmax(fabs(g->gx0), fabs(g->gx1)), gz0 = g->gz0;
+    double s = xr + (xv + xr) * -gz0 / (zmin - g->gz1);
+    double need = 2e-12 * s * gz0 * gz0 / -g->gz1;
     if (!(need < HUGE_VAL))
         return n;
     extreme_flags(g, vx, vz, n, vx[imin], vz[imin], vx[imax], vz[imax], need, keep);

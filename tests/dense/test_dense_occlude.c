@@ -7,7 +7,8 @@
  * segment from the point to h meets no cross-section of any face but its
  * own (tests/occlude/occ_scenes.h).  Scenes: two interlocking tori, a
  * sphere in front of a plate, dense next to wireframe.  The depth-sorted
- * and the plain all-pairs loops must give identical output.
+ * and the plain all-pairs loops must give identical output, there and on
+ * the sparse bunny before a plate of `scanplane bench --quick`.
  */
 #include "dense/dense_util.h"
 
@@ -218,6 +219,60 @@ TEST(fast_equals_all_pairs)
     }
 }
 
+/* The scene of `scanplane bench --quick`'s dense occlusion: the bunny
+ * before a plate, sparse (3.3 points/mm), on a Mark I display.  A fine
+ * mesh seen from sparse points makes groups whose fast masks lie in front
+ * of every point but not of the group's whole rectangle (masks admitted by
+ * case2_points in occlude_fast.c): a bound taken over the rectangle instead
+ * of the points once dropped vertices there that could be a point's
+ * extreme.  Skipped without glmark2-data's bunny.obj. */
+static const char *bunny_plate =
+    "display: {preset: mark1}\n"
+    "objects:\n"
+    "  - name: bunny\n"
+    "    model: /usr/share/glmark2/models/bunny.obj\n"
+    "    transform: [{scale: 10}, {rotate: {axis: y, deg: 20}}, {translate: [0, 0, -35]}]\n"
+    "    representation: dense\n"
+    "    surface: {density_per_mm: 3.3}\n"
+    "  - name: plate\n"
+    "    model: {shape: box, size: [30, 24, 2]}\n"
+    "    transform: [{translate: [0, 0, -55]}]\n"
+    "    representation: dense\n"
+    "    surface: {density_per_mm: 3.3}\n";
+
+TEST(sparse_bunny_fast_equals_all_pairs)
+{
+    FILE *probe = fopen("/usr/share/glmark2/models/bunny.obj", "rb");
+    if (!probe) {
+        printf("  skipped: no /usr/share/glmark2/models/bunny.obj (glmark2-data)\n");
+        return;
+    }
+    fclose(probe);
+    sp_scene sc;
+    if (du_scene("dense_bunny_plate", bunny_plate, &sc)) {
+        CHECK(0);
+        return;
+    }
+    sp_context ctx;
+    sp_context_init(&ctx);
+    ctx.quiet = 1;
+    sp_occlude_opts fast, plain;
+    sp_occlude_opts_default(&fast);
+    plain = fast;
+    plain.accelerate = 0;
+    sp_pointset a, b;
+    sp_occlude_stats sa, sb;
+    CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &fast, &a, &sa) == SP_OK);
+    CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &plain, &b, &sb) == SP_OK);
+    CHECK_MSG(same_output(&a, &b), "sparse bunny + plate: fast and all-pairs differ");
+    CHECK(sa.points_dense > 5000 && sa.points_dense == sb.points_dense);
+    printf("  sparse bunny + plate: %zu dense points, %zu visible\n", sa.points_dense,
+           sa.points_out);
+    sp_pointset_free(&a);
+    sp_pointset_free(&b);
+    sp_scene_free(&sc);
+}
+
 /* A wireframe object in a dense scene keeps its edge points, occluded by
  * the dense objects' faces, and occludes them. */
 TEST(mixed_with_wireframe)
@@ -258,6 +313,7 @@ int main(void)
     RUN(interlocking_tori);
     RUN(sphere_in_front_of_plate);
     RUN(fast_equals_all_pairs);
+    RUN(sparse_bunny_fast_equals_all_pairs);
     RUN(mixed_with_wireframe);
     return sp_test_summary();
 }
