@@ -220,7 +220,8 @@ TEST(fast_equals_all_pairs)
 }
 
 /* The scene of `scanplane bench --quick`'s dense occlusion: the bunny
- * before a plate, sparse (3.3 points/mm), on a Mark I display.  A fine
+ * before a plate, sparse (3.3 points/mm, and 1.5 and 7 around it), on a
+ * Mark I display.  A fine
  * mesh seen from sparse points makes groups whose fast masks lie in front
  * of every point but not of the group's whole rectangle (masks admitted by
  * case2_points in occlude_fast.c): a bound taken over the rectangle instead
@@ -233,12 +234,12 @@ static const char *bunny_plate =
     "    model: /usr/share/glmark2/models/bunny.obj\n"
     "    transform: [{scale: 10}, {rotate: {axis: y, deg: 20}}, {translate: [0, 0, -35]}]\n"
     "    representation: dense\n"
-    "    surface: {density_per_mm: 3.3}\n"
+    "    surface: {density_per_mm: %g}\n"
     "  - name: plate\n"
     "    model: {shape: box, size: [30, 24, 2]}\n"
     "    transform: [{translate: [0, 0, -55]}]\n"
     "    representation: dense\n"
-    "    surface: {density_per_mm: 3.3}\n";
+    "    surface: {density_per_mm: %g}\n";
 
 TEST(sparse_bunny_fast_equals_all_pairs)
 {
@@ -248,29 +249,35 @@ TEST(sparse_bunny_fast_equals_all_pairs)
         return;
     }
     fclose(probe);
-    sp_scene sc;
-    if (du_scene("dense_bunny_plate", bunny_plate, &sc)) {
-        CHECK(0);
-        return;
+    const double density[] = {1.5, 3.3, 7};
+    for (int k = 0; k < 3; k++) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml, bunny_plate, density[k], density[k]);
+        sp_scene sc;
+        if (du_scene("dense_bunny_plate", yaml, &sc)) {
+            CHECK(0);
+            return;
+        }
+        sp_context ctx;
+        sp_context_init(&ctx);
+        ctx.quiet = 1;
+        sp_occlude_opts fast, plain;
+        sp_occlude_opts_default(&fast);
+        plain = fast;
+        plain.accelerate = 0;
+        sp_pointset a, b;
+        sp_occlude_stats sa, sb;
+        CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &fast, &a, &sa) == SP_OK);
+        CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &plain, &b, &sb) == SP_OK);
+        CHECK_MSG(same_output(&a, &b), "bunny + plate at %g points/mm: fast and all-pairs differ",
+                  density[k]);
+        CHECK(sa.points_dense > 2000 && sa.points_dense == sb.points_dense);
+        printf("  bunny + plate at %g points/mm: %zu dense points, %zu visible\n", density[k],
+               sa.points_dense, sa.points_out);
+        sp_pointset_free(&a);
+        sp_pointset_free(&b);
+        sp_scene_free(&sc);
     }
-    sp_context ctx;
-    sp_context_init(&ctx);
-    ctx.quiet = 1;
-    sp_occlude_opts fast, plain;
-    sp_occlude_opts_default(&fast);
-    plain = fast;
-    plain.accelerate = 0;
-    sp_pointset a, b;
-    sp_occlude_stats sa, sb;
-    CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &fast, &a, &sa) == SP_OK);
-    CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &plain, &b, &sb) == SP_OK);
-    CHECK_MSG(same_output(&a, &b), "sparse bunny + plate: fast and all-pairs differ");
-    CHECK(sa.points_dense > 5000 && sa.points_dense == sb.points_dense);
-    printf("  sparse bunny + plate: %zu dense points, %zu visible\n", sa.points_dense,
-           sa.points_out);
-    sp_pointset_free(&a);
-    sp_pointset_free(&b);
-    sp_scene_free(&sc);
 }
 
 /* A wireframe object in a dense scene keeps its edge points, occluded by
