@@ -189,6 +189,30 @@ static int same_output(const sp_pointset *a, const sp_pointset *b)
     return 1;
 }
 
+/* The fast path and the plain all-pairs loop on frame 0 of sc: identical
+ * output, the same dense points (more than min_dense), fewer tests. */
+static void fast_matches_plain(const sp_scene *sc, const sp_display *d, const char *label,
+                               size_t min_dense)
+{
+    sp_context ctx;
+    sp_context_init(&ctx);
+    ctx.quiet = 1;
+    sp_occlude_opts fast, plain;
+    sp_occlude_opts_default(&fast);
+    plain = fast;
+    plain.accelerate = 0;
+    sp_pointset a, b;
+    sp_occlude_stats sa, sb;
+    CHECK(sp_occlude_scene(&ctx, sc, d, 0, &fast, &a, &sa) == SP_OK);
+    CHECK(sp_occlude_scene(&ctx, sc, d, 0, &plain, &b, &sb) == SP_OK);
+    CHECK_MSG(same_output(&a, &b), "%s: fast and all-pairs differ", label);
+    CHECK(sa.points_dense > min_dense && sa.points_dense == sb.points_dense);
+    CHECK(sa.tests < sb.tests); /* the fast loop really skipped work */
+    printf("  %s: %zu dense points, %zu visible\n", label, sa.points_dense, sa.points_out);
+    sp_pointset_free(&a);
+    sp_pointset_free(&b);
+}
+
 TEST(fast_equals_all_pairs)
 {
     const char *scenes[] = {tori, sphere_plate};
@@ -200,21 +224,9 @@ TEST(fast_equals_all_pairs)
         }
         sp_display d;
         small_display(&d);
-        sp_context ctx;
-        sp_context_init(&ctx);
-        sp_occlude_opts fast, plain;
-        sp_occlude_opts_default(&fast);
-        plain = fast;
-        plain.accelerate = 0;
-        sp_pointset a, b;
-        sp_occlude_stats sa, sb;
-        CHECK(sp_occlude_scene(&ctx, &sc, &d, 0, &fast, &a, &sa) == SP_OK);
-        CHECK(sp_occlude_scene(&ctx, &sc, &d, 0, &plain, &b, &sb) == SP_OK);
-        CHECK_MSG(same_output(&a, &b), "scene %d: depth-sorted and all-pairs differ", k);
-        CHECK(sa.points_dense > 2500 && sa.points_dense == sb.points_dense);
-        CHECK(sa.tests < sb.tests); /* the fast loop really skipped work */
-        sp_pointset_free(&a);
-        sp_pointset_free(&b);
+        char label[32];
+        snprintf(label, sizeof label, "scene %d", k);
+        fast_matches_plain(&sc, &d, label, 2500);
         sp_scene_free(&sc);
     }
 }
@@ -258,24 +270,9 @@ TEST(sparse_bunny_fast_equals_all_pairs)
             CHECK(0);
             return;
         }
-        sp_context ctx;
-        sp_context_init(&ctx);
-        ctx.quiet = 1;
-        sp_occlude_opts fast, plain;
-        sp_occlude_opts_default(&fast);
-        plain = fast;
-        plain.accelerate = 0;
-        sp_pointset a, b;
-        sp_occlude_stats sa, sb;
-        CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &fast, &a, &sa) == SP_OK);
-        CHECK(sp_occlude_scene(&ctx, &sc, &sc.display, 0, &plain, &b, &sb) == SP_OK);
-        CHECK_MSG(same_output(&a, &b), "bunny + plate at %g points/mm: fast and all-pairs differ",
-                  density[k]);
-        CHECK(sa.points_dense > 2000 && sa.points_dense == sb.points_dense);
-        printf("  bunny + plate at %g points/mm: %zu dense points, %zu visible\n", density[k],
-               sa.points_dense, sa.points_out);
-        sp_pointset_free(&a);
-        sp_pointset_free(&b);
+        char label[64];
+        snprintf(label, sizeof label, "bunny + plate at %g points/mm", density[k]);
+        fast_matches_plain(&sc, &sc.display, label, 2000);
         sp_scene_free(&sc);
     }
 }
